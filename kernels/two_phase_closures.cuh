@@ -159,7 +159,8 @@ struct GranularStrain {
         }
       }
     }
-    g.nu_dt[a] = nu_s + dps / m.rho_s;
+    // The implicit solid viscosity (two-phase) is unconditionally stable: only the shear-pressure term limits dt.
+    g.nu_dt[a] = (TwoPhase && m.implicit_viscosity ? real(0) : nu_s) + dps / m.rho_s;
     g.sound2[a] = phi * closures::static_frictional_pressure_derivative(phi, m.frictional) / m.rho_s;
   }
 };

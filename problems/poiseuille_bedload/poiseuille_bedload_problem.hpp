@@ -325,6 +325,10 @@ class PoiseuilleBedloadProblem : public Problem {
     const double ms = s.steps() > clock_step_ ? std::chrono::duration<double, std::milli>(now - clock_).count() /
                                                     double(s.steps() - clock_step_)
                                               : 0.0;
+    const double cg = s.steps() > clock_step_ ? double(s.implicit_iterations_total() - cg_total_) /
+                                                    double(s.steps() - clock_step_)
+                                              : 0.0;
+    cg_total_ = s.implicit_iterations_total();
     clock_ = now;
     clock_step_ = s.steps();
     const double sv = d.solid_volume / solid_volume0_ - 1, fm = d.fluid_mass / fluid_mass0_ - 1;
@@ -335,11 +339,12 @@ class PoiseuilleBedloadProblem : public Problem {
     history_->flush();
     last_step_ = s.steps();
     std::printf("[%s] t %.4f s  step %llu  L2 fluid u_f %.4g  mobile u_s %.4g  | z_p/H %.4f  layer %.2f d%s  | "
-                "u_s(z_p) %.3g m/s  phi_lower %+.3f%%  dV_s %.1e  dm_f %.1e  | drift u_f %.2g  %.3f ms/step\n",
+                "u_s(z_p) %.3g m/s  phi_lower %+.3f%%  dV_s %.1e  dm_f %.1e  | drift u_f %.2g  %.3f ms/step  dt %.3g s"
+                "  CG %.1f it/step\n",
                 k >= 0 ? profile_name(k).c_str() : "final", s.time(), (unsigned long long)s.steps(),
                 m.fluid_u_f.error, m.mobile_u_s.error, m.layer.z_surface / cfg_.H, m.thickness_d,
                 m.layer.reached_bottom ? " (bottom)" : "", m.layer.u_ref, 100 * (phl / phi_lower0_ - 1), sv, fm, du_f,
-                ms);
+                ms, s.dt(), cg);
     std::fflush(stdout);
   }
 
@@ -357,6 +362,7 @@ class PoiseuilleBedloadProblem : public Problem {
   mutable double last_drift_[3] = {std::nan(""), std::nan(""), std::nan("")};
   mutable std::chrono::steady_clock::time_point clock_;
   mutable std::uint64_t clock_step_ = 0;
+  mutable std::uint64_t cg_total_ = 0;
 };
 
 }  // namespace gransph::problems

@@ -42,6 +42,14 @@ void declare_granular_parameters(ParamSet& p, const GranularMaterial& d, bool wi
                {"A", "B", "C"});
   p.add_real("rheology.strain_floor", d.S_floor, "1/s", "floor of ||S_s|| in the frictional viscosity (2.5)", 0.0);
   p.add_real("rheology.nu_max", d.nu_max, "m^2/s", "cap of the frictional viscosity nu_s (2.5)", 1e-12);
+  p.add_string("rheology.viscosity", d.implicit_viscosity ? "implicit" : "explicit",
+               "solid viscosity: explicit (in the rates; dt <= 0.125 h^2 / nu_max) or implicit (backward Euler by "
+               "conjugate gradients after each step; nu_s no longer limits dt, so rheology.nu_max may be large)",
+               {"explicit", "implicit"});
+  p.add_real("rheology.implicit_tolerance", d.implicit_tolerance, "-",
+             "implicit solid viscosity: relative residual at which the conjugate gradients stop", 1e-12, 0.1);
+  p.add_int("rheology.implicit_max_iterations", d.implicit_max_iterations, "-",
+            "implicit solid viscosity: iteration limit (a solve that does not converge stops the run)", 1, 100000);
   p.add_int("rheology.pressure_iterations", d.pressure_iterations, "-",
             "fixed-point iterations of p_s <-> phi_c(I_m(p_s)); 0 = one evaluation", 0, 200);
   if (with_fluid) {
@@ -82,6 +90,9 @@ GranularMaterial granular_material_from(const ParamSet& p, bool with_fluid) {
   m.S_floor = p.real("rheology.strain_floor");
   m.nu_max = p.real("rheology.nu_max");
   m.pressure_iterations = static_cast<int>(p.integer("rheology.pressure_iterations"));
+  m.implicit_viscosity = p.string("rheology.viscosity") == "implicit";
+  m.implicit_tolerance = p.real("rheology.implicit_tolerance");
+  m.implicit_max_iterations = static_cast<int>(p.integer("rheology.implicit_max_iterations"));
   if (with_fluid) {
     m.rho_f = p.real("fluid.rho0");
     m.nu_f = p.real("fluid.nu");

@@ -11,3 +11,4 @@ add_test(NAME Features.ImpossibleCombinationFailsToCompile
                  ${CMAKE_CURRENT_SOURCE_DIR}/features_compile_fail.cpp)
 set_tests_properties(Features.ImpossibleCombinationFailsToCompile PROPERTIES
                      PASS_REGULAR_EXPRESSION "dilatancy \\(frictional dilatation/contraction\\) needs a granular phase")
+gransph_add_test(test_implicit_viscosity test_implicit_viscosity.cpp)

@@ -22,6 +22,11 @@ struct GranularModel {
   closures::ViscosityRegularisation<real> visc;    ///< (2.5) floor and cap
   closures::SmagorinskyParams<real> smagorinsky;   ///< (5.13), both phases; Cs = 0: laminar
   int pressure_iterations;  ///< fixed-point iterations of p_s <-> phi_c(K(p_s)); 0: one evaluation
+  /// Solid viscosity solved by backward Euler after the explicit step (kernels/two_phase_implicit_viscosity.cuh)
+  /// instead of explicitly in the rates: nu_s then no longer limits dt, so nu_max can be large (two-phase only).
+  bool implicit_viscosity;
+  real implicit_tolerance;  ///< relative residual ||b - A u|| / ||b|| at which the conjugate gradients stop
+  int implicit_max_iterations;
   // Fluid (two-phase scenes).
   TaitEos eos;      ///< (5.17) on the intrinsic fluid density
   real nu_f;        ///< fluid kinematic viscosity [m^2/s]

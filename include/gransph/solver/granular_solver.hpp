@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "two_phase_closures.cuh"
+#include "two_phase_implicit_viscosity.cuh"
 #include "two_phase_integrate.cuh"
 #include "two_phase_rates.cuh"
 #include "two_phase_walls.cuh"
@@ -51,6 +52,9 @@ class GranularSolver {
     if (!Feat::turbulence && model.smagorinsky.Cs > 0)
       throw std::invalid_argument("turbulence.Cs > 0, but this problem is compiled without turbulence "
                                   "(Features<..., Turbulence = false>); set turbulence.Cs = 0");
+    if (!kTwoPhase && model.implicit_viscosity)
+      throw std::invalid_argument("rheology.viscosity = implicit is implemented for two-phase scenes only; use "
+                                  "rheology.viscosity = explicit for dry granular scenes");
     if (kTwoPhase && (particles.vel_s.size() != particles.size() || particles.solid_volume.size() != particles.size()))
       throw std::invalid_argument("two-phase scene without solid velocity / solid volume on every particle");
     const real cell = real(2) * m_.h * real(1.0 + num_.cell_skin);
@@ -74,6 +78,14 @@ class GranularSolver {
       vel_s_ghost_.resize(n_);
       fill(acc_s_, Vec<D, real>::zero());
       fill(vel_s_ghost_, Vec<D, real>::zero());
+      if (m_.implicit_viscosity) {  // work vectors of the conjugate gradients, only when used
+        for (auto* b : {&cg_rhs_, &cg_res_, &cg_dir_, &cg_adir_}) {
+          b->resize(n_);
+          fill(*b, Vec<D, real>::zero());
+        }
+        cg_diag_.resize(n_);
+        fill(cg_diag_, real(1));
+      }
     }
   }
 
@@ -84,6 +96,7 @@ class GranularSolver {
     stage(real(0.5 * dt_), 0);
     evaluate();
     stage(real(dt_), 1);
+    if (kTwoPhase && m_.implicit_viscosity) implicit_solid_viscosity(real(dt_));
     time_ += dt_;
     ++steps_;
     end_of_step();
@@ -98,6 +111,67 @@ class GranularSolver {
   const GranularModel<D>& model() const { return m_; }
   const Domain<D>& domain() const { return domain_; }
   std::uint64_t neighbour_builds() const { return nb_.builds(); }
+  /// Implicit solid viscosity: conjugate-gradient iterations of the last solve, their total, the largest relative
+  /// residual at exit so far (0 when the scheme is explicit).
+  int implicit_iterations() const { return cg_last_iterations_; }
+  std::uint64_t implicit_iterations_total() const { return cg_total_iterations_; }
+  double implicit_max_residual() const { return cg_max_residual_; }
+
+  /// Solves the backward-Euler solid viscous step over dt in place on the grain velocities (called by step() when
+  /// model().implicit_viscosity; public for tests). Uses the viscosities and ghosts of the last evaluation. Throws
+  /// NumericalError when the conjugate gradients do not reach the tolerance within the iteration limit.
+  void implicit_solid_viscosity(real dt) {
+    if constexpr (kTwoPhase) {
+      profile::Scope prof("stage:implicit_viscosity");
+      auto p = store_.view();
+      auto g = view();
+      const kernels::ImplicitViscosityView<D> w{cg_rhs_.data(), cg_diag_.data(), cg_res_.data(), cg_dir_.data(),
+                                                cg_adir_.data()};
+      const index_t* cs = nb_.cell_start();
+      const index_t* ce = nb_.cell_end();
+      parallel_for("implicit_visc_setup", n_, kernels::ImplicitViscositySetup<D>{p, g, w, grid_, cs, ce, m_, dt});
+      auto apply = [&](const Vec<D, real>* x, Vec<D, real>* out) {
+        parallel_for("implicit_visc_apply", n_,
+                     kernels::ImplicitViscosityApply<D>{p, g, w, grid_, cs, ce, m_, dt, x, out});
+      };
+      apply(p.vel_s, w.adir);  // the explicit-step velocity is the first guess
+      auto s = transform_reduce_index(n_, kernels::ImplicitViscosityStart<D>{w}, Sums<3>::zero(), SumOf<3>());
+      const double bnorm = std::sqrt(s.v[2]);
+      const double tol = double(m_.implicit_tolerance) * bnorm;
+      double rz = s.v[0], rr = s.v[1];
+      int it = 0;
+      while (std::sqrt(rr) > tol && it < m_.implicit_max_iterations) {
+        apply(w.dir, w.adir);
+        const double pAp = reduce_sum<double>(n_, kernels::ImplicitViscosityCurvature<D>{w}, 0.0);
+        if (!(pAp > 0)) break;  // converged to round-off (or a broken matrix: caught below)
+        const double alpha = rz / pAp;
+        s = transform_reduce_index(n_, kernels::ImplicitViscosityUpdate<D>{w, p.vel_s, real(alpha)}, Sums<3>::zero(),
+                                   SumOf<3>());
+        ++it;
+        const double rz_new = s.v[0];
+        rr = s.v[1];
+        if (std::sqrt(rr) <= tol) break;
+        parallel_for("implicit_visc_direction", n_, kernels::ImplicitViscosityDirection<D>{w, real(rz_new / rz)});
+        rz = rz_new;
+      }
+      const double rel = bnorm > 0 ? std::sqrt(rr) / bnorm : 0.0;
+      cg_last_iterations_ = it;
+      cg_total_iterations_ += static_cast<std::uint64_t>(it);
+      if (rel > cg_max_residual_ || rel != rel) cg_max_residual_ = rel;
+      // Float round-off bounds what CG can reach; a residual within 10x the tolerance is accepted.
+      if (!(rel <= 10 * double(m_.implicit_tolerance))) {
+        std::ostringstream e;
+        e << "numerical failure at step " << steps_ << ", t = " << time_ << " s (dt = " << dt_
+          << " s): the implicit solid viscosity did not converge (relative residual " << rel << " after " << it
+          << " conjugate-gradient iterations, rheology.implicit_tolerance = " << m_.implicit_tolerance
+          << ", rheology.implicit_max_iterations = " << m_.implicit_max_iterations
+          << "); lower rheology.nu_max or the time step, or raise the iteration limit";
+        throw NumericalError(e.str());
+      }
+    } else {
+      (void)dt;
+    }
+  }
 
   /// Runs the watchdog on the present state (e.g. the initial one, before anything is written): throws
   /// NumericalError naming the first bad particle.
@@ -489,6 +563,11 @@ class GranularSolver {
   index_t n_ = 0;
   DeviceBuffer<real> phi_s_, rho_f_, p_s_, eta_f_, eta_s_, gammadot_, sound2_, nu_dt_, dsolid_;
   DeviceBuffer<Vec<D, real>> acc_s_, vel_s_ghost_;
+  DeviceBuffer<Vec<D, real>> cg_rhs_, cg_res_, cg_dir_, cg_adir_;  // implicit solid viscosity only
+  DeviceBuffer<real> cg_diag_;
+  int cg_last_iterations_ = 0;
+  std::uint64_t cg_total_iterations_ = 0;
+  double cg_max_residual_ = 0;
   double time_ = 0, dt_ = 0, dt_adaptive_ = 0;
   std::uint64_t steps_ = 0;
   DtLimit limit_ = DtLimit::acoustic;

@@ -1,0 +1,126 @@
+// The backward-Euler solid viscosity (kernels/two_phase_implicit_viscosity.cuh, docs/numerics.md). A fully periodic
+// box of mixture at uniform phi_s = 0.58 (above phi_*, so p_s > 0 and, at the tiny shear rates used, nu_s = nu_max
+// everywhere) carries a solid shear wave u_s = U0 + A sin(k y) x; the fluid is at rest, gravity is off.
+//  * One implicit solve at 240x the explicit viscous limit damps the wave by 1 / (1 + dt nu k^2) (the backward-Euler
+//    factor of the continuous operator, to the SPH Laplacian's error), keeps the mean U0 (the operator conserves the
+//    grain momentum), leaves u_y at zero, and converges.
+//  * Full steps of the explicit and the implicit scheme at the same small dt give the same solid velocities.
+//  * With the implicit scheme nu_s no longer limits the adaptive dt.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gransph/solver/granular_scene.hpp"
+#include "gransph/solver/granular_solver.hpp"
+
+using namespace gransph;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kN = 20;          // particles per side (one wavelength)
+constexpr double kDp = 1e-3;    // spacing [m]
+constexpr double kU0 = 2e-6;    // mean solid velocity [m/s]
+constexpr double kA = 1e-6;     // wave amplitude [m/s]
+using Feat = Features<2, Phases::two_phase>;
+
+GranularScene<2> shear_box(double nu_max, bool implicit) {
+  GranularMaterial mat;
+  mat.c1K = 0;
+  mat.Cs = 0;
+  mat.nu_max = nu_max;
+  mat.implicit_viscosity = implicit;
+  mat.implicit_tolerance = 1e-6;
+  GranularScene<2> s;
+  s.model = make_granular_model<2>(mat, 1.3 * kDp, kDp, 0.0, KernelType::wendland_c2);
+  const double L = kN * kDp;
+  s.domain.lo = Vec<2, real>{{0, 0}};
+  s.domain.hi = Vec<2, real>{{real(L), real(L)}};
+  s.domain.periodic = 3u;
+  for (int j = 0; j < kN; ++j)
+    for (int i = 0; i < kN; ++i) {
+      const Vec<2, real> x{{real((i + 0.5) * kDp), real((j + 0.5) * kDp)}};
+      add_two_phase_particle<2>(s.particles, x, kDp * kDp, real(0.58), real(1000));
+      s.particles.vel_s.back()[0] = real(kU0 + kA * std::sin(2 * kPi * x[1] / L));
+    }
+  return s;
+}
+
+/// Mean and sine amplitude of u_s,x over y, and the largest |u_s,y|.
+struct Wave {
+  double mean = 0, amp = 0, uy = 0;
+};
+Wave measure(const HostParticles<2>& h) {
+  Wave w;
+  const double L = kN * kDp;
+  const std::size_t n = h.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    w.mean += h.vel_s[i][0] / double(n);
+    w.amp += 2 * h.vel_s[i][0] * std::sin(2 * kPi * h.pos[i][1] / L) / double(n);
+    w.uy = std::max(w.uy, std::fabs(double(h.vel_s[i][1])));
+  }
+  return w;
+}
+
+}  // namespace
+
+TEST(ImplicitViscosity, ShearWaveDampsByTheBackwardEulerFactor) {
+  const double nu = 1.0, k = 2 * kPi / (kN * kDp);
+  const double dt = 5.0 / (nu * k * k);  // dt nu k^2 = 5
+  const double explicit_limit = 0.125 * (1.3 * kDp) * (1.3 * kDp) / nu;
+  ASSERT_GT(dt / explicit_limit, 200.0);
+  auto s = shear_box(nu, true);
+  GranularSolver<Feat> solver(s.particles, s.domain, s.model, Numerics{});
+  solver.refresh();  // viscosities and ghosts of the initial state
+  solver.implicit_solid_viscosity(real(dt));
+  const Wave w = measure(solver.snapshot());
+  const double expected = kA / (1 + dt * nu * k * k);
+  std::printf("shear wave, dt = %.3g s (%.0fx the explicit limit): amplitude %.4g (backward Euler %.4g), mean %.6g "
+              "(%.6g), CG %d iterations, residual %.2g\n",
+              dt, dt / explicit_limit, w.amp, expected, w.mean, kU0, solver.implicit_iterations(),
+              solver.implicit_max_residual());
+  EXPECT_NEAR(w.amp / expected, 1.0, 0.05);
+  EXPECT_NEAR(w.mean / kU0, 1.0, 1e-4);  // grain momentum: the operator only exchanges it between particles
+  EXPECT_LT(w.uy, 1e-3 * kA);
+  EXPECT_GT(solver.implicit_iterations(), 0);
+  EXPECT_LE(solver.implicit_max_residual(), 1e-5);
+}
+
+TEST(ImplicitViscosity, MatchesTheExplicitSchemeAtASmallStep) {
+  const double nu = 0.01, k = 2 * kPi / (kN * kDp);
+  Numerics num;
+  num.fixed_dt = 0.1 * 0.125 * (1.3 * kDp) * (1.3 * kDp) / nu;  // a tenth of the explicit limit
+  const double t_end = 0.5 / (nu * k * k);
+  Wave w[2];
+  for (int implicit = 0; implicit < 2; ++implicit) {
+    auto s = shear_box(nu, implicit == 1);
+    GranularSolver<Feat> solver(s.particles, s.domain, s.model, num);
+    while (solver.time() < t_end) solver.step();
+    w[implicit] = measure(solver.snapshot());
+    std::printf("%s: %llu steps, amplitude %.5g of %.3g (pure diffusion exp(-nu k^2 t) %.4g), mean %.6g\n",
+                implicit ? "implicit" : "explicit", (unsigned long long)solver.steps(), w[implicit].amp, kA,
+                kA * std::exp(-0.5), w[implicit].mean);
+  }
+  ASSERT_LT(w[0].amp, 0.9 * kA);  // the wave did decay
+  EXPECT_NEAR(w[1].amp / w[0].amp, 1.0, 0.01);
+  EXPECT_NEAR(w[1].mean / w[0].mean, 1.0, 1e-3);
+}
+
+TEST(ImplicitViscosity, SolidViscosityNoLongerLimitsTheTimeStep) {
+  for (int implicit = 0; implicit < 2; ++implicit) {
+    auto s = shear_box(1.0, implicit == 1);
+    GranularSolver<Feat> solver(s.particles, s.domain, s.model, Numerics{});
+    solver.step();
+    if (implicit) EXPECT_NE(solver.dt_limit(), DtLimit::viscous);
+    else EXPECT_EQ(solver.dt_limit(), DtLimit::viscous);
+  }
+}
+
+TEST(ImplicitViscosity, DryScenesRefuseIt) {
+  auto s = shear_box(1.0, true);
+  for (auto& v : s.particles.vel_s) v = Vec<2, real>::zero();
+  s.particles.vel_s.clear();
+  s.particles.solid_volume.clear();
+  EXPECT_THROW((GranularSolver<Features<2, Phases::dry_granular>>(s.particles, s.domain, s.model, Numerics{})),
+               std::invalid_argument);
+}
