@@ -1,8 +1,9 @@
 /// @file two_phase_implicit_viscosity.cuh
-/// @brief Backward-Euler solid viscosity (docs/numerics.md, "Implicit solid viscosity"): after the explicit step,
-/// the grain velocity solves
+/// @brief Backward-Euler viscosity of either phase (docs/model.md, Discretisation, item 7): after the explicit
+/// step, the grain velocity solves
 ///     rho_s V_a u_a + dt sum_b k_ab (u_a - u_b) = rho_s V_a u*_a,   k_ab = -V_a V_b eta2_ab F_ab >= 0,
-/// the implicit form of the explicit solid viscous term of GranularRates (same eta2, same walls). k is symmetric,
+/// the implicit form of the explicit solid viscous term of GranularRates (same eta2, same walls); the fluid velocity
+/// likewise with m_a on the diagonal and eta2 = eta_f,a + eta_f,b (the fluid term of GranularRates). k is symmetric,
 /// so the matrix is symmetric positive definite and is solved by Jacobi-preconditioned conjugate gradients.
 /// Unknowns are the grain-bearing mixture particles; walls (no-slip ghosts) and grain-free neighbours (u_s = u_f)
 /// enter with their current velocities, as known values on the right-hand side.
@@ -13,19 +14,43 @@
 
 namespace gransph::kernels {
 
-/// Whether particle a's grain velocity is an unknown of the implicit solve.
-template <int D>
+/// Whether particle a's velocity is an unknown of the implicit solve: every mixture particle for the fluid
+/// (Fluid = true), the grain-bearing ones for the solid.
+template <bool Fluid, int D>
 GRANSPH_INLINE bool implicit_unknown(const ParticleView<D>& p, const GranularView<D>& g, const GranularModel<D>& m,
                                      index_t a) {
-  return p.type[a] == static_cast<std::uint8_t>(ParticleType::fluid) && g.phi_s[a] > m.phi_tiny;
+  return p.type[a] == static_cast<std::uint8_t>(ParticleType::fluid) && (Fluid || g.phi_s[a] > m.phi_tiny);
 }
 
-/// The pair coefficient eta2 of the explicit term (harmonic mean; a wall takes the particle's own eta_s).
-template <int D>
-GRANSPH_INLINE real implicit_pair_eta(const GranularView<D>& g, real eta_a, index_t b, bool wall_b) {
-  const real eta_b = wall_b ? eta_a : g.eta_s[b];
-  const real s = eta_a + eta_b;
-  return s > real(0) ? real(4) * eta_a * eta_b / s : real(0);
+/// The pair coefficient -k_ab / (dt V_a V_b F_ab) of the explicit term. Solid: the harmonic mean
+/// 4 eta_a eta_b / (eta_a + eta_b) (a wall takes the particle's own eta_s). Fluid: (eta_f,a + eta_f,b) / (rho~_a
+/// rho~_b) * rho~_a rho~_b, i.e. eta_f,a + eta_f,b, with a wall's eta_f = rho~_w nu_f (GranularRates).
+template <bool Fluid, int D>
+GRANSPH_INLINE real implicit_pair_eta(const ParticleView<D>& p, const GranularView<D>& g, const GranularModel<D>& m,
+                                      index_t a, index_t b, bool wall_b) {
+  if constexpr (Fluid) {
+    return g.eta_f[a] + (wall_b ? p.rho[b] * m.nu_f : g.eta_f[b]);
+  } else {
+    const real eta_a = g.eta_s[a];
+    const real eta_b = wall_b ? eta_a : g.eta_s[b];
+    const real s = eta_a + eta_b;
+    return s > real(0) ? real(4) * eta_a * eta_b / s : real(0);
+  }
+}
+
+/// The velocity being solved for (fluid: p.vel; solid: p.vel_s), its wall ghost, and the diagonal weight (fluid: the
+/// particle's fluid mass m_a; solid: rho_s V_a).
+template <bool Fluid, int D>
+GRANSPH_INLINE Vec<D, real>* implicit_velocity(const ParticleView<D>& p) {
+  return Fluid ? p.vel : p.vel_s;
+}
+template <bool Fluid, int D>
+GRANSPH_INLINE Vec<D, real> implicit_ghost(const ParticleView<D>& p, const GranularView<D>& g, index_t b) {
+  return Fluid ? p.vel_ghost[b] : g.vel_s_ghost[b];
+}
+template <bool Fluid, int D>
+GRANSPH_INLINE real implicit_weight(const ParticleView<D>& p, const GranularModel<D>& m, index_t a) {
+  return Fluid ? p.mass[a] : m.rho_s * p.mass[a] / p.rho[a];
 }
 
 /// Work vectors of the solve (all indexed like the particles).
@@ -38,8 +63,8 @@ struct ImplicitViscosityView {
   Vec<D, real>* adir;  ///< A dir
 };
 
-/// Assembles the diagonal and the right-hand side from the explicit-step velocity u* (= p.vel_s).
-template <int D>
+/// Assembles the diagonal and the right-hand side from the explicit-step velocity u* (p.vel or p.vel_s).
+template <bool Fluid, int D>
 struct ImplicitViscositySetup {
   ParticleView<D> p;
   GranularView<D> g;
@@ -51,7 +76,7 @@ struct ImplicitViscositySetup {
   real dt;
   GRANSPH_HD void operator()(index_t a) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
-    if (!implicit_unknown(p, g, m, a)) {
+    if (!implicit_unknown<Fluid>(p, g, m, a)) {
       w.diag[a] = real(1);
       w.rhs[a] = Vec<D, real>::zero();
       return;
@@ -59,19 +84,19 @@ struct ImplicitViscositySetup {
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
     const real Va = p.mass[a] / p.rho[a];
-    const real eta_a = g.eta_s[a];
-    real diag = m.rho_s * Va;
-    Vec<D, real> rhs = p.vel_s[a] * diag;
+    const Vec<D, real>* u = implicit_velocity<Fluid>(p);
+    real diag = implicit_weight<Fluid>(p, m, a);
+    Vec<D, real> rhs = u[a] * diag;
     for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s,
                        [&](index_t b, const Vec<D, real>&, real r2) {
                          if (b == a) return;
                          const bool wall_b = p.type[b] == kWall;
-                         const real eta2 = implicit_pair_eta(g, eta_a, b, wall_b);
+                         const real eta2 = implicit_pair_eta<Fluid>(p, g, m, a, b, wall_b);
                          if (!(eta2 > real(0))) return;
                          const real k = -Va * (p.mass[b] / p.rho[b]) * eta2 * W.F(sqrt(r2)) * dt;
                          diag += k;
-                         if (wall_b) rhs += g.vel_s_ghost[b] * k;
-                         else if (!implicit_unknown(p, g, m, b)) rhs += p.vel_s[b] * k;
+                         if (wall_b) rhs += implicit_ghost<Fluid>(p, g, b) * k;
+                         else if (!implicit_unknown<Fluid>(p, g, m, b)) rhs += u[b] * k;
                        });
     w.diag[a] = diag;
     w.rhs[a] = rhs;
@@ -79,7 +104,7 @@ struct ImplicitViscositySetup {
 };
 
 /// out = A x over the unknowns (0 elsewhere): diag_a x_a - dt sum_{b unknown} k_ab x_b.
-template <int D>
+template <bool Fluid, int D>
 struct ImplicitViscosityApply {
   ParticleView<D> p;
   GranularView<D> g;
@@ -92,7 +117,7 @@ struct ImplicitViscosityApply {
   const Vec<D, real>* x;
   Vec<D, real>* out;
   GRANSPH_HD void operator()(index_t a) const {
-    if (!implicit_unknown(p, g, m, a)) {
+    if (!implicit_unknown<Fluid>(p, g, m, a)) {
       out[a] = Vec<D, real>::zero();
       return;
     }
@@ -100,12 +125,11 @@ struct ImplicitViscosityApply {
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
     const real Va = p.mass[a] / p.rho[a];
-    const real eta_a = g.eta_s[a];
     Vec<D, real> off = Vec<D, real>::zero();
     for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s,
                        [&](index_t b, const Vec<D, real>&, real r2) {
-                         if (b == a || p.type[b] == kWall || !implicit_unknown(p, g, m, b)) return;
-                         const real eta2 = implicit_pair_eta(g, eta_a, b, false);
+                         if (b == a || p.type[b] == kWall || !implicit_unknown<Fluid>(p, g, m, b)) return;
+                         const real eta2 = implicit_pair_eta<Fluid>(p, g, m, a, b, false);
                          if (!(eta2 > real(0))) return;
                          off += x[b] * (-Va * (p.mass[b] / p.rho[b]) * eta2 * W.F(sqrt(r2)) * dt);
                        });

@@ -68,7 +68,7 @@ struct GranularRates {
       G += gw * (Vb * (pa + p.pressure[b]));
       const Vec<D, real> ufb_v = wall_b ? p.vel_ghost[b] : ufb;
       const real eta_fb = wall_b ? rtb * m.nu_f : g.eta_f[b];
-      af += (ufa - ufb_v) * (mb * (eta_fa + eta_fb) * F / (rta * rtb));
+      if (!m.implicit_fluid_viscosity) af += (ufa - ufb_v) * (mb * (eta_fa + eta_fb) * F / (rta * rtb));
       if (!wall_b) {
         if (m.delta > real(0)) {
           real d = rfa - g.rho_f[b];

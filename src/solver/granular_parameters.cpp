@@ -42,7 +42,7 @@ void declare_granular_parameters(ParamSet& p, const GranularMaterial& d, bool wi
                {"A", "B", "C"});
   p.add_real("rheology.strain_floor", d.S_floor, "1/s", "floor of ||S_s|| in the frictional viscosity (2.5)", 0.0);
   p.add_real("rheology.nu_max", d.nu_max, "m^2/s", "cap of the frictional viscosity nu_s (2.5)", 1e-12);
-  p.add_string("rheology.viscosity", d.implicit_viscosity ? "implicit" : "explicit",
+  p.add_string("rheology.viscous_scheme", d.implicit_viscosity ? "implicit" : "explicit",
                "solid viscosity: explicit (in the rates; dt <= 0.125 h^2 / nu_max) or implicit (backward Euler by "
                "conjugate gradients after each step; nu_s no longer limits dt, so rheology.nu_max may be large)",
                {"explicit", "implicit"});
@@ -57,6 +57,10 @@ void declare_granular_parameters(ParamSet& p, const GranularMaterial& d, bool wi
     p.add_real("fluid.nu", d.nu_f, "m^2/s", "fluid kinematic viscosity", 0.0);
     p.add_real("fluid.c0", d.c0, "m/s", "numerical sound speed of the Tait EOS (5.17)", 1e-6);
     p.add_real("fluid.gamma", d.xi, "-", "Tait exponent xi of (5.17)", 1.0, 10.0);
+    p.add_string("fluid.viscous_scheme", d.implicit_fluid_viscosity ? "implicit" : "explicit",
+                 "fluid viscosity: explicit (dt <= 0.125 h^2 / (nu + nu_t)) or implicit (backward Euler by conjugate "
+                 "gradients after each step, as rheology.viscous_scheme; it then no longer limits dt)",
+                 {"explicit", "implicit"});
     p.add_real("fluid.delta", d.delta, "-", "delta-SPH coefficient on the intrinsic fluid density (0: off)", 0.0, 1.0);
     p.add_real("turbulence.Cs", d.Cs, "-", "Smagorinsky constant C_S of (5.13), both phases (0: laminar)", 0.0, 1.0);
     p.add_real("turbulence.n", d.n_damp, "-", "damping exponent n of (5.13)", 0.0, 20.0);
@@ -90,7 +94,7 @@ GranularMaterial granular_material_from(const ParamSet& p, bool with_fluid) {
   m.S_floor = p.real("rheology.strain_floor");
   m.nu_max = p.real("rheology.nu_max");
   m.pressure_iterations = static_cast<int>(p.integer("rheology.pressure_iterations"));
-  m.implicit_viscosity = p.string("rheology.viscosity") == "implicit";
+  m.implicit_viscosity = p.string("rheology.viscous_scheme") == "implicit";
   m.implicit_tolerance = p.real("rheology.implicit_tolerance");
   m.implicit_max_iterations = static_cast<int>(p.integer("rheology.implicit_max_iterations"));
   if (with_fluid) {
@@ -99,6 +103,7 @@ GranularMaterial granular_material_from(const ParamSet& p, bool with_fluid) {
     m.c0 = p.real("fluid.c0");
     m.xi = p.real("fluid.gamma");
     m.delta = p.real("fluid.delta");
+    m.implicit_fluid_viscosity = p.string("fluid.viscous_scheme") == "implicit";
     m.Cs = p.real("turbulence.Cs");
     m.n_damp = p.real("turbulence.n");
     if (!(m.rho_s > m.rho_f))

@@ -1,4 +1,4 @@
-// The backward-Euler solid viscosity (kernels/two_phase_implicit_viscosity.cuh, docs/numerics.md). A fully periodic
+// The backward-Euler solid (and fluid) viscosity (kernels/two_phase_implicit_viscosity.cuh, docs/numerics.md). A fully periodic
 // box of mixture at uniform phi_s = 0.58 (above phi_*, so p_s > 0 and, at the tiny shear rates used, nu_s = nu_max
 // everywhere) carries a solid shear wave u_s = U0 + A sin(k y) x; the fluid is at rest, gravity is off.
 //  * One implicit solve at 240x the explicit viscous limit damps the wave by 1 / (1 + dt nu k^2) (the backward-Euler
@@ -6,6 +6,7 @@
 //    grain momentum), leaves u_y at zero, and converges.
 //  * Full steps of the explicit and the implicit scheme at the same small dt give the same solid velocities.
 //  * With the implicit scheme nu_s no longer limits the adaptive dt.
+//  * The same for the fluid's viscous term (fluid.viscous_scheme = implicit): a fluid shear wave.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,9 +25,12 @@ constexpr double kU0 = 2e-6;    // mean solid velocity [m/s]
 constexpr double kA = 1e-6;     // wave amplitude [m/s]
 using Feat = Features<2, Phases::two_phase>;
 
-GranularScene<2> shear_box(double nu_max, bool implicit) {
+GranularScene<2> shear_box(double nu_max, bool implicit, double nu_f = 1.2e-5, bool implicit_fluid = false) {
   GranularMaterial mat;
+  mat.nu_f = nu_f;
+  mat.implicit_fluid_viscosity = implicit_fluid;
   mat.c1K = 0;
+  mat.c3 = 0;  // no collisional pressure: with a large nu_f its shear-rate stiffness would set the step
   mat.Cs = 0;
   mat.nu_max = nu_max;
   mat.implicit_viscosity = implicit;
@@ -41,7 +45,9 @@ GranularScene<2> shear_box(double nu_max, bool implicit) {
     for (int i = 0; i < kN; ++i) {
       const Vec<2, real> x{{real((i + 0.5) * kDp), real((j + 0.5) * kDp)}};
       add_two_phase_particle<2>(s.particles, x, kDp * kDp, real(0.58), real(1000));
-      s.particles.vel_s.back()[0] = real(kU0 + kA * std::sin(2 * kPi * x[1] / L));
+      const real u = real(kU0 + kA * std::sin(2 * kPi * x[1] / L));
+      s.particles.vel_s.back()[0] = u;
+      if (implicit_fluid) s.particles.vel.back()[0] = u;
     }
   return s;
 }
@@ -50,14 +56,15 @@ GranularScene<2> shear_box(double nu_max, bool implicit) {
 struct Wave {
   double mean = 0, amp = 0, uy = 0;
 };
-Wave measure(const HostParticles<2>& h) {
+Wave measure(const HostParticles<2>& h, bool fluid = false) {
   Wave w;
   const double L = kN * kDp;
   const std::size_t n = h.size();
   for (std::size_t i = 0; i < n; ++i) {
-    w.mean += h.vel_s[i][0] / double(n);
-    w.amp += 2 * h.vel_s[i][0] * std::sin(2 * kPi * h.pos[i][1] / L) / double(n);
-    w.uy = std::max(w.uy, std::fabs(double(h.vel_s[i][1])));
+    const auto& u = fluid ? h.vel[i] : h.vel_s[i];
+    w.mean += u[0] / double(n);
+    w.amp += 2 * u[0] * std::sin(2 * kPi * h.pos[i][1] / L) / double(n);
+    w.uy = std::max(w.uy, std::fabs(double(u[1])));
   }
   return w;
 }
@@ -86,6 +93,25 @@ TEST(ImplicitViscosity, ShearWaveDampsByTheBackwardEulerFactor) {
   EXPECT_LE(solver.implicit_max_residual(), 1e-5);
 }
 
+TEST(ImplicitViscosity, FluidShearWaveDampsByTheBackwardEulerFactor) {
+  const double nu = 0.01, k = 2 * kPi / (kN * kDp);
+  const double dt = 5.0 / (nu * k * k);
+  auto s = shear_box(0.085, false, nu, true);
+  GranularSolver<Feat> solver(s.particles, s.domain, s.model, Numerics{});
+  solver.refresh();
+  const Wave solid0 = measure(solver.snapshot());
+  solver.implicit_viscosity_solve<true>(real(dt));
+  const auto h = solver.snapshot();
+  const Wave w = measure(h, true), solid = measure(h);
+  const double expected = kA / (1 + dt * nu * k * k);
+  std::printf("fluid shear wave, dt nu k^2 = 5: amplitude %.4g (backward Euler %.4g), mean %.6g (%.6g), CG %d\n", w.amp,
+              expected, w.mean, kU0, solver.implicit_iterations());
+  EXPECT_NEAR(w.amp / expected, 1.0, 0.05);
+  EXPECT_NEAR(w.mean / kU0, 1.0, 1e-4);  // fluid momentum
+  EXPECT_LT(w.uy, 1e-3 * kA);
+  EXPECT_EQ(solid.amp, solid0.amp);  // the grains (phi_s = 0.58 everywhere) are not touched by the fluid solve
+}
+
 TEST(ImplicitViscosity, MatchesTheExplicitSchemeAtASmallStep) {
   const double nu = 0.01, k = 2 * kPi / (kN * kDp);
   Numerics num;
@@ -104,6 +130,25 @@ TEST(ImplicitViscosity, MatchesTheExplicitSchemeAtASmallStep) {
   ASSERT_LT(w[0].amp, 0.9 * kA);  // the wave did decay
   EXPECT_NEAR(w[1].amp / w[0].amp, 1.0, 0.01);
   EXPECT_NEAR(w[1].mean / w[0].mean, 1.0, 1e-3);
+}
+
+TEST(ImplicitViscosity, FluidMatchesTheExplicitSchemeAtASmallStep) {
+  const double nu = 0.01, k = 2 * kPi / (kN * kDp);
+  Numerics num;
+  num.fixed_dt = 0.1 * 0.125 * (1.3 * kDp) * (1.3 * kDp) / nu;
+  const double t_end = 0.5 / (nu * k * k);
+  Wave w[2];
+  for (int implicit = 0; implicit < 2; ++implicit) {
+    auto s = shear_box(0.085, true, nu, true);  // the solid implicit in both: only the fluid's scheme differs
+    s.model.implicit_fluid_viscosity = implicit == 1;
+    GranularSolver<Feat> solver(s.particles, s.domain, s.model, num);
+    while (solver.time() < t_end) solver.step();
+    w[implicit] = measure(solver.snapshot(), true);
+    std::printf("fluid %s: %llu steps, amplitude %.5g of %.3g\n", implicit ? "implicit" : "explicit",
+                (unsigned long long)solver.steps(), w[implicit].amp, kA);
+  }
+  ASSERT_LT(w[0].amp, 0.9 * kA);
+  EXPECT_NEAR(w[1].amp / w[0].amp, 1.0, 0.01);
 }
 
 TEST(ImplicitViscosity, SolidViscosityNoLongerLimitsTheTimeStep) {

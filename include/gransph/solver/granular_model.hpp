@@ -25,6 +25,7 @@ struct GranularModel {
   /// Solid viscosity solved by backward Euler after the explicit step (kernels/two_phase_implicit_viscosity.cuh)
   /// instead of explicitly in the rates: nu_s then no longer limits dt, so nu_max can be large (two-phase only).
   bool implicit_viscosity;
+  bool implicit_fluid_viscosity;  ///< the same for the fluid's viscous term (fluid.viscous_scheme = implicit)
   real implicit_tolerance;  ///< relative residual ||b - A u|| / ||b|| at which the conjugate gradients stop
   int implicit_max_iterations;
   // Fluid (two-phase scenes).

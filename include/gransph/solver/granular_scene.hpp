@@ -27,7 +27,8 @@ struct GranularMaterial {
   double mu1 = 0.364 /* tan 20 deg */, mu2 = 0.8, sqrt_I0 = 0.005;
   closures::FrictionReading reading = closures::FrictionReading::A;
   double S_floor = 1e-6, nu_max = 0.085;
-  bool implicit_viscosity = false;  ///< rheology.viscosity = implicit
+  bool implicit_viscosity = false;        ///< rheology.viscous_scheme = implicit
+  bool implicit_fluid_viscosity = false;  ///< fluid.viscous_scheme = implicit
   double implicit_tolerance = 1e-5;
   int implicit_max_iterations = 500;
   double Cs = 0, n_damp = 5;
@@ -52,6 +53,7 @@ GranularModel<D> make_granular_model(const GranularMaterial& c, double h, double
   m.smagorinsky = closures::make_smagorinsky_params(real(c.Cs), real(dp), real(c.n_damp), real(c.phi_hi));
   m.pressure_iterations = c.pressure_iterations;
   m.implicit_viscosity = c.implicit_viscosity;
+  m.implicit_fluid_viscosity = c.implicit_fluid_viscosity;
   m.implicit_tolerance = real(c.implicit_tolerance);
   m.implicit_max_iterations = c.implicit_max_iterations;
   m.eos = TaitEos::make(real(c.rho_f), real(c.c0), real(c.xi));

@@ -53,8 +53,8 @@ class GranularSolver {
       throw std::invalid_argument("turbulence.Cs > 0, but this problem is compiled without turbulence "
                                   "(Features<..., Turbulence = false>); set turbulence.Cs = 0");
     if (!kTwoPhase && model.implicit_viscosity)
-      throw std::invalid_argument("rheology.viscosity = implicit is implemented for two-phase scenes only; use "
-                                  "rheology.viscosity = explicit for dry granular scenes");
+      throw std::invalid_argument("rheology.viscous_scheme = implicit is implemented for two-phase scenes only; use "
+                                  "rheology.viscous_scheme = explicit for dry granular scenes");
     if (kTwoPhase && (particles.vel_s.size() != particles.size() || particles.solid_volume.size() != particles.size()))
       throw std::invalid_argument("two-phase scene without solid velocity / solid volume on every particle");
     const real cell = real(2) * m_.h * real(1.0 + num_.cell_skin);
@@ -78,7 +78,7 @@ class GranularSolver {
       vel_s_ghost_.resize(n_);
       fill(acc_s_, Vec<D, real>::zero());
       fill(vel_s_ghost_, Vec<D, real>::zero());
-      if (m_.implicit_viscosity) {  // work vectors of the conjugate gradients, only when used
+      if (m_.implicit_viscosity || m_.implicit_fluid_viscosity) {  // CG work vectors, only when used
         for (auto* b : {&cg_rhs_, &cg_res_, &cg_dir_, &cg_adir_}) {
           b->resize(n_);
           fill(*b, Vec<D, real>::zero());
@@ -96,7 +96,8 @@ class GranularSolver {
     stage(real(0.5 * dt_), 0);
     evaluate();
     stage(real(dt_), 1);
-    if (kTwoPhase && m_.implicit_viscosity) implicit_solid_viscosity(real(dt_));
+    if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
+    if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_));
     time_ += dt_;
     ++steps_;
     end_of_step();
@@ -117,24 +118,28 @@ class GranularSolver {
   std::uint64_t implicit_iterations_total() const { return cg_total_iterations_; }
   double implicit_max_residual() const { return cg_max_residual_; }
 
-  /// Solves the backward-Euler solid viscous step over dt in place on the grain velocities (called by step() when
-  /// model().implicit_viscosity; public for tests). Uses the viscosities and ghosts of the last evaluation. Throws
-  /// NumericalError when the conjugate gradients do not reach the tolerance within the iteration limit.
-  void implicit_solid_viscosity(real dt) {
+  /// Solves the backward-Euler viscous step over dt in place on the fluid (Fluid = true) or the grain velocities
+  /// (called by step() when model().implicit_fluid_viscosity / implicit_viscosity; public for tests). Uses the
+  /// viscosities and ghosts of the last evaluation. Throws NumericalError when the conjugate gradients do not reach
+  /// the tolerance within the iteration limit.
+  template <bool Fluid = false>
+  void implicit_viscosity_solve(real dt) {
     if constexpr (kTwoPhase) {
-      profile::Scope prof("stage:implicit_viscosity");
+      profile::Scope prof(Fluid ? "stage:implicit_fluid_viscosity" : "stage:implicit_solid_viscosity");
       auto p = store_.view();
       auto g = view();
       const kernels::ImplicitViscosityView<D> w{cg_rhs_.data(), cg_diag_.data(), cg_res_.data(), cg_dir_.data(),
                                                 cg_adir_.data()};
       const index_t* cs = nb_.cell_start();
       const index_t* ce = nb_.cell_end();
-      parallel_for("implicit_visc_setup", n_, kernels::ImplicitViscositySetup<D>{p, g, w, grid_, cs, ce, m_, dt});
-      auto apply = [&](const Vec<D, real>* x, Vec<D, real>* out) {
+      Vec<D, real>* x = Fluid ? p.vel : p.vel_s;
+      parallel_for("implicit_visc_setup", n_,
+                   kernels::ImplicitViscositySetup<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt});
+      auto apply = [&](const Vec<D, real>* in, Vec<D, real>* out) {
         parallel_for("implicit_visc_apply", n_,
-                     kernels::ImplicitViscosityApply<D>{p, g, w, grid_, cs, ce, m_, dt, x, out});
+                     kernels::ImplicitViscosityApply<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt, in, out});
       };
-      apply(p.vel_s, w.adir);  // the explicit-step velocity is the first guess
+      apply(x, w.adir);  // the explicit-step velocity is the first guess
       auto s = transform_reduce_index(n_, kernels::ImplicitViscosityStart<D>{w}, Sums<3>::zero(), SumOf<3>());
       const double bnorm = std::sqrt(s.v[2]);
       const double tol = double(m_.implicit_tolerance) * bnorm;
@@ -145,7 +150,7 @@ class GranularSolver {
         const double pAp = reduce_sum<double>(n_, kernels::ImplicitViscosityCurvature<D>{w}, 0.0);
         if (!(pAp > 0)) break;  // converged to round-off (or a broken matrix: caught below)
         const double alpha = rz / pAp;
-        s = transform_reduce_index(n_, kernels::ImplicitViscosityUpdate<D>{w, p.vel_s, real(alpha)}, Sums<3>::zero(),
+        s = transform_reduce_index(n_, kernels::ImplicitViscosityUpdate<D>{w, x, real(alpha)}, Sums<3>::zero(),
                                    SumOf<3>());
         ++it;
         const double rz_new = s.v[0];
@@ -161,17 +166,30 @@ class GranularSolver {
       // Float round-off bounds what CG can reach; a residual within 10x the tolerance is accepted.
       if (!(rel <= 10 * double(m_.implicit_tolerance))) {
         std::ostringstream e;
-        e << "numerical failure at step " << steps_ << ", t = " << time_ << " s (dt = " << dt_
-          << " s): the implicit solid viscosity did not converge (relative residual " << rel << " after " << it
-          << " conjugate-gradient iterations, rheology.implicit_tolerance = " << m_.implicit_tolerance
+        e << "numerical failure at step " << steps_ << ", t = " << time_ << " s (dt = " << dt_ << " s): the implicit "
+          << (Fluid ? "fluid" : "solid") << " viscosity did not converge (relative residual " << rel << " after "
+          << it << " conjugate-gradient iterations, rheology.implicit_tolerance = " << m_.implicit_tolerance
           << ", rheology.implicit_max_iterations = " << m_.implicit_max_iterations
           << "); lower rheology.nu_max or the time step, or raise the iteration limit";
         throw NumericalError(e.str());
       }
+      if constexpr (Fluid)  // where there are no grains the solid velocity is the fluid's
+        parallel_for("implicit_visc_follow", n_, FollowFluid{p, g, m_.phi_tiny});
     } else {
       (void)dt;
     }
   }
+  /// Backward-Euler solid viscosity over dt (see implicit_viscosity_solve).
+  void implicit_solid_viscosity(real dt) { implicit_viscosity_solve<false>(dt); }
+  struct FollowFluid {
+    ParticleView<D> p;
+    kernels::GranularView<D> g;
+    real phi_tiny;
+    GRANSPH_HD void operator()(index_t a) const {
+      if (p.type[a] == static_cast<std::uint8_t>(ParticleType::fluid) && !(g.phi_s[a] > phi_tiny))
+        p.vel_s[a] = p.vel[a];
+    }
+  };
 
   /// Runs the watchdog on the present state (e.g. the initial one, before anything is written): throws
   /// NumericalError naming the first bad particle.
@@ -375,10 +393,11 @@ class GranularSolver {
     ParticleView<D> p;
     kernels::GranularView<D> g;
     real rho_s;
+    bool implicit_fluid;
     GRANSPH_HD double operator()(index_t i) const {
       if (p.type[i] != static_cast<std::uint8_t>(ParticleType::fluid)) return 0.0;
       double nu = double(g.nu_dt[i]);
-      if (kTwoPhase) {
+      if (kTwoPhase && !implicit_fluid) {  // an implicit fluid viscosity does not limit dt
         const double nf = double(g.eta_f[i]) / double(p.rho[i]);
         if (nf > nu) nu = nf;
       }
@@ -394,13 +413,14 @@ class GranularSolver {
     ParticleView<D> p;
     kernels::GranularView<D> g;
     real rho_s;
+    bool implicit_fluid;
     GRANSPH_HD Maxima<4> operator()(index_t i) const {
       Maxima<4> m;
       m.v[0] = MaxSpeed{p, g, 0}(i);
       const double vs = MaxSpeed{p, g, 1}(i);
       if (vs > m.v[0] || vs != vs) m.v[0] = vs;
       m.v[1] = MaxAcc{p, g}(i);
-      m.v[2] = MaxNu{p, g, rho_s}(i);
+      m.v[2] = MaxNu{p, g, rho_s, implicit_fluid}(i);
       m.v[3] = MaxSound2{g}(i);
       return m;
     }
@@ -506,7 +526,7 @@ class GranularSolver {
   void choose_dt() {
     profile::Scope prof("stage:dt");
     const auto m =
-        transform_reduce_index(n_, DtMaxima{store_.view(), view(), m_.rho_s}, Maxima<4>::filled(0), MaxOf<4>());
+        transform_reduce_index(n_, DtMaxima{store_.view(), view(), m_.rho_s, m_.implicit_fluid_viscosity}, Maxima<4>::filled(0), MaxOf<4>());
     const double vmax = std::sqrt(m.v[0]);
     const double amax = std::sqrt(m.v[1]);
     const double numax = m.v[2];
