@@ -22,7 +22,7 @@ now() { echo $(( $(date +%s) - T0 )); }
 log() { echo "[+$(now)s] $*" | tee -a "$OUT/summary.txt"; }
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a "$OUT/summary.txt"
 log "commit $(git rev-parse --short HEAD 2>/dev/null)"
-TESTS="test_implicit_viscosity test_static_bed test_column_collapse test_neighbours test_conservation"
+TESTS="${TESTS:-test_implicit_viscosity test_static_bed test_column_collapse test_neighbours test_conservation}"
 [ "${SKIP_BUILD:-0}" = 1 ] || cmake -S . -B $B -DGRANSPH_BACKEND=cuda -DCMAKE_BUILD_TYPE=Release -DGRANSPH_WITH_VTK=OFF -DGRANSPH_BUILD_TESTS=ON \
   -DGRANSPH_BUILD_VALIDATION=OFF -DGRANSPH_BUILD_BENCHMARKS=OFF > res/build.log 2>&1 \
   && cmake --build $B -j 16 --target gransph_static_bed gransph_column_collapse $TESTS >> res/build.log 2>&1
@@ -39,7 +39,7 @@ log "static bed rc $?: $(grep -E '^(done|signal|error)' res/long-static.log | tr
 
 left=$((BUDGET - $(now) - 90))   # keep 90 s for the tests, the analysis and the packing
 log "long run 2: loose collapse 4 mm, $STEPS steps (<= $left s)"
-timeout -s INT -k 30 "$left" "$CC" --scene.configuration loose --scene.dp 0.004 --time.max_steps "$STEPS" \
+[ "$left" -gt 30 ] && timeout -s INT -k 30 "$left" "$CC" --scene.configuration loose --scene.dp 0.004 --time.max_steps "$STEPS" \
   --time.end 1e9 --output.frame_interval 5 --output.probe_interval 0.01 $common -o runs/long-deposit-gpu \
   > res/long-deposit.log 2>&1
 log "deposit rc $?: $(grep -E '^(done|signal|error)' res/long-deposit.log | tr '\n' ' ' | cut -c1-300)"
