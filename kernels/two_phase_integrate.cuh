@@ -56,8 +56,10 @@ struct GranularStage {
         us = uf;
       }
       p.vel_s[a] = us;
+      // No floor at 0: the pair flux is antisymmetric, and clamping a particle that the flux drives below zero
+      // manufactured grains (+0.86 % of the solid volume in 6 s of the loose collapse at 6 mm). A small negative Phi
+      // is a debt that later fluxes repay; the closures see phi_s clamped to [0, phi_max] (TwoPhaseState).
       real Phi = solid0[a] + dt * g.dsolid[a];
-      if (Phi < real(0)) Phi = real(0);
       const real Phi_max = m.phi_max * p.mass[a] / rho_new;
       if (Phi > Phi_max) Phi = Phi_max;
       p.solid_volume[a] = Phi;
