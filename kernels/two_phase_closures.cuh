@@ -43,6 +43,14 @@ GRANSPH_INLINE real strain_rate_norm(const Mat<D, real>& g) {
   return sqrt(real(0.5) * ss);
 }
 
+/// Pair coefficient of the solid shear term: the harmonic mean 4 eta_a eta_b / (eta_a + eta_b), so the grain
+/// stress acts between grain-bearing particles only (0 when either has no grain viscosity; eta_a + eta_b when equal).
+/// Shared by the explicit rates and the implicit solve, which must use the same coefficient.
+GRANSPH_INLINE real solid_pair_eta(real eta_a, real eta_b) {
+  const real s = eta_a + eta_b;
+  return s > real(0) ? real(4) * eta_a * eta_b / s : real(0);
+}
+
 /// Pass 1, two-phase: V = m / rho~, phi_s = Phi / V (clamped to [0, phi_max]), rho_f = rho~ / (1 - phi_s), p_f (5.17).
 template <int D>
 struct TwoPhaseState {

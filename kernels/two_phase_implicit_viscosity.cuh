@@ -31,11 +31,18 @@ GRANSPH_INLINE real implicit_pair_eta(const ParticleView<D>& p, const GranularVi
   if constexpr (Fluid) {
     return g.eta_f[a] + (wall_b ? p.rho[b] * m.nu_f : g.eta_f[b]);
   } else {
-    const real eta_a = g.eta_s[a];
-    const real eta_b = wall_b ? eta_a : g.eta_s[b];
-    const real s = eta_a + eta_b;
-    return s > real(0) ? real(4) * eta_a * eta_b / s : real(0);
+    return solid_pair_eta(g.eta_s[a], wall_b ? g.eta_s[a] : g.eta_s[b]);
   }
+}
+
+/// dt k_ab = -dt V_a V_b eta2_ab F_ab of the pair (a, b) at squared distance r2 (>= 0; 0 without viscosity).
+template <bool Fluid, int D>
+GRANSPH_INLINE real implicit_pair_coefficient(const ParticleView<D>& p, const GranularView<D>& g,
+                                              const GranularModel<D>& m, const SmoothingKernel<D, real>& W, index_t a,
+                                              index_t b, bool wall_b, real r2, real dt) {
+  const real eta2 = implicit_pair_eta<Fluid>(p, g, m, a, b, wall_b);
+  if (!(eta2 > real(0))) return real(0);
+  return -(p.mass[a] / p.rho[a]) * (p.mass[b] / p.rho[b]) * eta2 * W.F(sqrt(r2)) * dt;
 }
 
 /// The velocity being solved for (fluid: p.vel; solid: p.vel_s), its wall ghost, and the diagonal weight (fluid: the
@@ -83,7 +90,6 @@ struct ImplicitViscositySetup {
     }
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
-    const real Va = p.mass[a] / p.rho[a];
     const Vec<D, real>* u = implicit_velocity<Fluid>(p);
     real diag = implicit_weight<Fluid>(p, m, a);
     Vec<D, real> rhs = u[a] * diag;
@@ -91,9 +97,8 @@ struct ImplicitViscositySetup {
                        [&](index_t b, const Vec<D, real>&, real r2) {
                          if (b == a) return;
                          const bool wall_b = p.type[b] == kWall;
-                         const real eta2 = implicit_pair_eta<Fluid>(p, g, m, a, b, wall_b);
-                         if (!(eta2 > real(0))) return;
-                         const real k = -Va * (p.mass[b] / p.rho[b]) * eta2 * W.F(sqrt(r2)) * dt;
+                         const real k = implicit_pair_coefficient<Fluid>(p, g, m, W, a, b, wall_b, r2, dt);
+                         if (!(k > real(0))) return;
                          diag += k;
                          if (wall_b) rhs += implicit_ghost<Fluid>(p, g, b) * k;
                          else if (!implicit_unknown<Fluid>(p, g, m, b)) rhs += u[b] * k;
@@ -124,14 +129,11 @@ struct ImplicitViscosityApply {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
-    const real Va = p.mass[a] / p.rho[a];
     Vec<D, real> off = Vec<D, real>::zero();
     for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s,
                        [&](index_t b, const Vec<D, real>&, real r2) {
                          if (b == a || p.type[b] == kWall || !implicit_unknown<Fluid>(p, g, m, b)) return;
-                         const real eta2 = implicit_pair_eta<Fluid>(p, g, m, a, b, false);
-                         if (!(eta2 > real(0))) return;
-                         off += x[b] * (-Va * (p.mass[b] / p.rho[b]) * eta2 * W.F(sqrt(r2)) * dt);
+                         off += x[b] * implicit_pair_coefficient<Fluid>(p, g, m, W, a, b, false, r2, dt);
                        });
     out[a] = x[a] * w.diag[a] - off;
   }

@@ -85,10 +85,7 @@ struct GranularRates {
         // Harmonic mean: the grain stress acts between grain-bearing particles only, so a neighbour without
         // grains (eta_s = 0, u_s = u_f) does not drag the bed along with the fluid. Equals eta_a + eta_b when equal.
         if (!m.implicit_viscosity) {  // else solved implicitly after the step (two_phase_implicit_viscosity.cuh)
-          const real eta_sb = wall_b ? eta_sa : g.eta_s[b];
-          const real esum = eta_sa + eta_sb;
-          const real eta2 = esum > real(0) ? real(4) * eta_sa * eta_sb / esum : real(0);
-          as += (usa - usb) * (Vb * eta2 * F);
+          as += (usa - usb) * (Vb * solid_pair_eta(eta_sa, wall_b ? eta_sa : g.eta_s[b]) * F);
         }
       }
     });

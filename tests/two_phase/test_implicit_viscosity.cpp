@@ -79,7 +79,7 @@ TEST(ImplicitViscosity, ShearWaveDampsByTheBackwardEulerFactor) {
   auto s = shear_box(nu, true);
   GranularSolver<Feat> solver(s.particles, s.domain, s.model, Numerics{});
   solver.refresh();  // viscosities and ghosts of the initial state
-  solver.implicit_solid_viscosity(real(dt));
+  solver.implicit_viscosity_solve<false>(real(dt));
   const Wave w = measure(solver.snapshot());
   const double expected = kA / (1 + dt * nu * k * k);
   std::printf("shear wave, dt = %.3g s (%.0fx the explicit limit): amplitude %.4g (backward Euler %.4g), mean %.6g "

@@ -179,8 +179,6 @@ class GranularSolver {
       (void)dt;
     }
   }
-  /// Backward-Euler solid viscosity over dt (see implicit_viscosity_solve).
-  void implicit_solid_viscosity(real dt) { implicit_viscosity_solve<false>(dt); }
   struct FollowFluid {
     ParticleView<D> p;
     kernels::GranularView<D> g;
