@@ -51,6 +51,19 @@ GRANSPH_INLINE real solid_pair_eta(real eta_a, real eta_b) {
   return s > real(0) ? real(4) * eta_a * eta_b / s : real(0);
 }
 
+/// Solid volume exchanged by a pair: the rate into a is -c, c = V_a V_b (phi_s,a w_a + phi_s,b w_b) . grad_a W_ab
+/// (the central flux). The donor (a when c > 0, else b) gives only min(1, phi_s,donor / phi_donor) of it, so a particle
+/// without grains gives none: the central flux alone lets a settling bed draw grains out of the empty particles above
+/// it (they go negative while, in float, the bed's gain on its much larger Phi rounds away: -2.1e-4 of the solid in
+/// 1 s of the static bed). Both particles of a pair see c with opposite signs exactly, pick the same donor and scale by
+/// the same factor: the flux stays antisymmetric. phi_donor <= 0: the plain central flux.
+GRANSPH_INLINE real solid_pair_flux(real c, real phi_a, real phi_b, real phi_donor) {
+  if (!(phi_donor > real(0))) return -c;
+  const real phi_give = c > real(0) ? phi_a : phi_b;
+  const real lambda = phi_give >= phi_donor ? real(1) : (phi_give > real(0) ? phi_give / phi_donor : real(0));
+  return -c * lambda;
+}
+
 /// Pass 1, two-phase: V = m / rho~, phi_s = Phi / V (clamped to [0, phi_max]), rho_f = rho~ / (1 - phi_s), p_f (5.17).
 template <int D>
 struct TwoPhaseState {

@@ -59,9 +59,22 @@ struct GranularStage {
       // No floor at 0: the pair flux is antisymmetric, and clamping a particle that the flux drives below zero
       // manufactured grains (+0.86 % of the solid volume in 6 s of the loose collapse at 6 mm). A small negative Phi
       // is a debt that later fluxes repay; the closures see phi_s clamped to [0, phi_max] (TwoPhaseState).
-      real Phi = solid0[a] + dt * g.dsolid[a];
+      // The corrector's update is compensated (Kahan, HostParticles::solid_carry): increments below half of Phi's ulp
+      // would otherwise be lost, and lost one-sidedly where a pair's Phi differ a lot.
+      const real inc = dt * g.dsolid[a];
+      real Phi;
+      if (stage == 1) {
+        const real y = inc - p.solid_carry[a];
+        Phi = solid0[a] + y;
+        p.solid_carry[a] = (Phi - solid0[a]) - y;
+      } else {
+        Phi = solid0[a] + inc;
+      }
       const real Phi_max = m.phi_max * p.mass[a] / rho_new;
-      if (Phi > Phi_max) Phi = Phi_max;
+      if (Phi > Phi_max) {
+        Phi = Phi_max;
+        if (stage == 1) p.solid_carry[a] = 0;
+      }
       p.solid_volume[a] = Phi;
     }
     const Vec<D, real> upos = stage == 0 ? uf0 : (uf0 + uf) * real(0.5);

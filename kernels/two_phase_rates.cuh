@@ -10,7 +10,8 @@ namespace gransph::kernels {
 
 /// Two-phase rates of fluid particle a:
 ///  d rho~_a/dt = rho~_a sum_b V_b (u_f,a - u_f,b).grad W + phi_f,a delta h c0 sum_b V_b 2 [rho_f,a - rho_f,b - rho0 g.r_ab/c0^2] F
-///  d Phi_a/dt  = - sum_b V_a V_b (phi_s,a w_a + phi_s,b w_b) . grad W        (w = u_s - u_f; fluid b only: exact balance)
+///  d Phi_a/dt  = - sum_b lambda_ab V_a V_b (phi_s,a w_a + phi_s,b w_b) . grad W   (w = u_s - u_f; fluid b only:
+///               exact balance; lambda_ab limits what a nearly empty donor gives: solid_pair_flux)
 ///  G_a = sum_b V_b (p_a + p_b) grad W                                       (~ grad p_f, shared by both phases)
 /// Volume-weighted forms (V_b = m_b / rho~_b) rather than the mass-weighted m_b/rho~_b^2 ones: rho~ = phi_f rho_f
 /// jumps by ~2 at the bed surface, and the mass-weighted forms would weigh the two sides of the jump differently.
@@ -76,7 +77,7 @@ struct GranularRates {
           drho += (real(1) - phia) * m.delta * m.h * c0 * Vb * real(2) * d * F;
         }
         const Vec<D, real> qb = (p.vel_s[b] - ufb) * g.phi_s[b];
-        dphi -= Va * Vb * dot(qa + qb, gw);
+        dphi += solid_pair_flux(Va * Vb * dot(qa + qb, gw), phia, g.phi_s[b], m.phi_donor);
       }
       if (solid_a) {
         const Vec<D, real> usb = wall_b ? g.vel_s_ghost[b] : p.vel_s[b];

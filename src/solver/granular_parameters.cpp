@@ -18,6 +18,10 @@ void declare_granular_parameters(ParamSet& p, const GranularMaterial& d, bool wi
   p.add_real("granular.phi_rlp", d.phi_lo, "-", "random loose packing phi_* (p_s^e = 0 below it)", 0.0, 0.9);
   p.add_real("granular.phi_rcp", d.phi_hi, "-", "random close packing phi^*", 0.0, 0.95);
   p.add_real("granular.chi", d.chi, "-", "force-chain exponent chi of (3.7) (the paper's range)", 1.5, 5.5);
+  p.add_real("granular.donor_limit", d.phi_donor, "-",
+             "solid flux limiter: a particle with phi_s below this gives only phi_s/limit of the central pair flux "
+             "(an empty particle gives no grains); 0 = the plain central flux",
+             0.0, 0.5);
   p.add_string("granular.static_form", d.static_form == closures::StaticPressureForm::Column59 ? "column" : "power",
                "static frictional pressure: power = (3.7) G (phi-phi_*)^chi; column = the inferred (5.9) candidate",
                {"power", "column"});
@@ -75,6 +79,7 @@ GranularMaterial granular_material_from(const ParamSet& p, bool with_fluid) {
   m.phi_lo = p.real("granular.phi_rlp");
   m.phi_hi = p.real("granular.phi_rcp");
   m.chi = p.real("granular.chi");
+  m.phi_donor = p.real("granular.donor_limit");
   m.static_form = p.string("granular.static_form") == "column" ? closures::StaticPressureForm::Column59
                                                                : closures::StaticPressureForm::Power37;
   m.c1K = p.real("dilatancy.c1K");

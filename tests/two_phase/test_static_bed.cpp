@@ -33,7 +33,8 @@ Result settle(StaticBedConfig c, double t_end) {
               r.us, r.dphi);
   return r;
 }
-const double kSolidVolumeTol = sizeof(real) == 4 ? 1e-4 : 1e-10;
+// Float: the compensated Phi update keeps it at ~1e-9 (without it the settling bed lost 8e-5 in these 14 859 steps).
+const double kSolidVolumeTol = sizeof(real) == 4 ? 1e-7 : 1e-10;
 }  // namespace
 
 TEST(StaticBed, StaysStaticWithDilatancyOff) {
@@ -65,4 +66,21 @@ TEST(StaticBed, DilatancyOnWithoutFloorLiquefiesTheLooseBed) {
   c.material.gammadot_floor = 0;
   const auto r = settle(c, 0.1);
   EXPECT_GT(r.l2, 0.5);
+}
+
+// The solid pair flux (kernels::solid_pair_flux): a particle without grains gives none, a nearly empty one gives in
+// proportion, and both sides of a pair always book opposite amounts (the solid volume is conserved exactly).
+TEST(SolidPairFlux, EmptyDonorGivesNothingAndThePairStaysAntisymmetric) {
+  using kernels::solid_pair_flux;
+  const real lim = real(1e-3), c = real(3e-12);  // c > 0: a gives to b
+  EXPECT_EQ(solid_pair_flux(c, real(0), real(0.5), lim), real(0));
+  EXPECT_EQ(solid_pair_flux(-c, real(0.5), real(0), lim), real(0));  // the same pair seen from b
+  EXPECT_EQ(solid_pair_flux(c, real(0.5), real(0), lim), -c);       // a full donor gives the central flux
+  EXPECT_EQ(solid_pair_flux(-c, real(0), real(0.5), lim), c);
+  EXPECT_NEAR(solid_pair_flux(c, real(2.5e-4), real(0.5), lim), -0.25 * c, 1e-6 * c);
+  EXPECT_EQ(solid_pair_flux(c, real(0), real(0.5), real(0)), -c);   // limiter off: plain central flux
+  for (int k = 0; k < 200; ++k) {
+    const real pa = real(k % 7) * real(3e-4), pb = real(k % 5) * real(4e-4), ck = real(k - 100) * real(1e-13);
+    EXPECT_EQ(solid_pair_flux(ck, pa, pb, lim), -solid_pair_flux(-ck, pb, pa, lim)) << k;
+  }
 }

@@ -40,6 +40,7 @@ struct GranularModel {
   KernelType kernel;
   real h;
   real phi_tiny;  ///< below this phi_s the solid phase is absent: u_s := u_f, no solid stress
+  real phi_donor;  ///< solid flux limiter: a donor with phi_s below this gives phi_s/phi_donor of the central flux
 };
 
 }  // namespace gransph

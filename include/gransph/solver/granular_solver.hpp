@@ -330,7 +330,7 @@ class GranularSolver {
     d.kinetic_fluid = kTwoPhase ? with(2) : 0.0;
     d.kinetic_solid = with(3);
     for (int a = 0; a < D; ++a) d.mixture_momentum[a] = with(10 + a);
-    MaxSpeed ms{store_.view(), view(), 0};
+    MaxSpeed ms{store_.view(), view(), 0, m_.phi_tiny};
     d.max_speed_fluid = kTwoPhase ? std::sqrt(reduce_max<double>(n_, ms, 0.0)) : 0.0;
     ms.solid = 1;
     d.max_speed_solid = std::sqrt(reduce_max<double>(n_, ms, 0.0));
@@ -365,10 +365,11 @@ class GranularSolver {
     ParticleView<D> p;
     kernels::GranularView<D> g;
     int solid;
+    real phi_tiny;  ///< the solid speed counts where the solid phase exists (below, u_s is set to u_f)
     GRANSPH_HD double operator()(index_t i) const {
       if (p.type[i] != static_cast<std::uint8_t>(ParticleType::fluid)) return 0.0;
       if (solid) {
-        if (kTwoPhase && !(g.phi_s[i] > real(1e-6))) return 0.0;
+        if (kTwoPhase && !(g.phi_s[i] > phi_tiny)) return 0.0;
         return double(norm2(kTwoPhase ? p.vel_s[i] : p.vel[i]));
       }
       return double(norm2(p.vel[i]));
@@ -414,8 +415,8 @@ class GranularSolver {
     bool implicit_fluid;
     GRANSPH_HD Maxima<4> operator()(index_t i) const {
       Maxima<4> m;
-      m.v[0] = MaxSpeed{p, g, 0}(i);
-      const double vs = MaxSpeed{p, g, 1}(i);
+      m.v[0] = MaxSpeed{p, g, 0, real(0)}(i);
+      const double vs = MaxSpeed{p, g, 1, real(1e-6)}(i);
       if (vs > m.v[0] || vs != vs) m.v[0] = vs;
       m.v[1] = MaxAcc{p, g}(i);
       m.v[2] = MaxNu{p, g, rho_s, implicit_fluid}(i);

@@ -49,6 +49,8 @@ void make_field_views(FrameFields<D>& f) {
   if (!p.vel_s.empty()) f.views.push_back(io::make_field("solid_velocity", &p.vel_s[0][0], n, D, "m/s"));
   if (!p.solid_volume.empty())
     f.views.push_back(io::make_field("solid_volume", p.solid_volume.data(), n, 1, D == 2 ? "m^2" : "m^3"));
+  if (p.solid_carry.size() == n)  // needed for a bit-for-bit resume; tiny (below Phi's ulp)
+    f.views.push_back(io::make_field("solid_volume_carry", p.solid_carry.data(), n, 1, D == 2 ? "m^2" : "m^3"));
   for (std::size_t k = 0; k < f.extra.size(); ++k)
     f.views.push_back(io::make_field(f.extra_names[k], f.extra[k].data(), n, 1, f.extra_units[k]));
 }
@@ -82,6 +84,7 @@ HostParticles<D> particles_from_checkpoint(const io::Checkpoint& c) {
   p.id = c.field("id").to_vector<index_t>();
   if (c.has_field("solid_velocity")) vecs("solid_velocity", p.vel_s);
   if (c.has_field("solid_volume")) p.solid_volume = c.field("solid_volume").to_vector<real>();
+  if (c.has_field("solid_volume_carry")) p.solid_carry = c.field("solid_volume_carry").to_vector<real>();
   return p;
 }
 

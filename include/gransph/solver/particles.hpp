@@ -34,6 +34,11 @@ struct HostParticles {
   // Two-phase / granular fields (empty when the scene does not use them).
   std::vector<Vec<D, real>> vel_s;
   std::vector<real> solid_volume;  ///< Phi_a = phi_s,a V_a [m^3 in 3D, m^2 in 2D]
+  /// Compensation of Phi's updates (Kahan): what the last additions failed to store, to be taken off the next one.
+  /// Empty = zeros. In float a bed particle's Phi (~3e-6 m^2 at 2.5 mm) loses any increment below half its ulp, and
+  /// the increments of a slowly settling bed are that small: without it the static bed lost 3.6e-3 of its grains in
+  /// 10^6 steps.
+  std::vector<real> solid_carry;
 
   std::size_t size() const { return pos.size(); }
   /// Appends one particle; ids are assigned in order.
@@ -64,6 +69,7 @@ struct ParticleView {
   Vec<D, real>* vel_ghost;  ///< wall particles: extrapolated no-slip velocity (Adami et al. 2012)
   Vec<D, real>* vel_s;      ///< solid velocity (granular scenes)
   real* solid_volume;       ///< Phi (two-phase scenes)
+  real* solid_carry;        ///< Kahan compensation of Phi (two-phase scenes)
 };
 
 /// Device storage of one scene's particles. `Feat` decides which fields exist.
@@ -98,6 +104,12 @@ class ParticleStore {
     if constexpr (Feat::two_phase) {
       solid_volume.upload(h.solid_volume);
       solid_volume0.resize(n_);
+      if (h.solid_carry.size() == h.size()) {
+        solid_carry.upload(h.solid_carry);
+      } else {
+        solid_carry.resize(n_);
+        fill(solid_carry, real(0));
+      }
     }
   }
 
@@ -112,7 +124,10 @@ class ParticleStore {
     h.type = type.download();
     h.id = id.download();
     if constexpr (Feat::has_solid) h.vel_s = vel_s.download();
-    if constexpr (Feat::two_phase) h.solid_volume = solid_volume.download();
+    if constexpr (Feat::two_phase) {
+      h.solid_volume = solid_volume.download();
+      h.solid_carry = solid_carry.download();
+    }
     return h;
   }
 
@@ -131,6 +146,7 @@ class ParticleStore {
     v.vel_ghost = vel_ghost.data();
     v.vel_s = vel_s.data();
     v.solid_volume = solid_volume.data();
+    v.solid_carry = solid_carry.data();
     return v;
   }
 
@@ -146,7 +162,10 @@ class ParticleStore {
     reorder_field(id, tmp_idx_, perm);
     reorder_field(vel_ghost, tmp_vec_, perm);
     if constexpr (Feat::has_solid) reorder_field(vel_s, tmp_vec_, perm);
-    if constexpr (Feat::two_phase) reorder_field(solid_volume, tmp_real_, perm);
+    if constexpr (Feat::two_phase) {
+      reorder_field(solid_volume, tmp_real_, perm);
+      reorder_field(solid_carry, tmp_real_, perm);
+    }
   }
 
   index_t size() const { return n_; }
@@ -154,7 +173,7 @@ class ParticleStore {
   /// Bytes of device memory held by the particle fields (for the scaling benchmarks).
   std::size_t device_bytes() const {
     return pos.size() * sizeof(Vec<D, real>) * 5 + rho.size() * sizeof(real) * 5 + type.size() +
-           id.size() * sizeof(index_t) + vel_s.size() * sizeof(Vec<D, real>) * 2 + solid_volume.size() * sizeof(real) * 2;
+           id.size() * sizeof(index_t) + vel_s.size() * sizeof(Vec<D, real>) * 2 + solid_volume.size() * sizeof(real) * 3;
   }
 
   DeviceBuffer<Vec<D, real>> pos, vel, acc, vel_ghost, pos0, vel0;
@@ -162,7 +181,7 @@ class ParticleStore {
   DeviceBuffer<std::uint8_t> type;
   DeviceBuffer<index_t> id;
   DeviceBuffer<Vec<D, real>> vel_s, vel_s0;        // allocated only when Feat::has_solid
-  DeviceBuffer<real> solid_volume, solid_volume0;  // allocated only when Feat::two_phase
+  DeviceBuffer<real> solid_volume, solid_volume0, solid_carry;  // allocated only when Feat::two_phase
 
  private:
   template <class T>
