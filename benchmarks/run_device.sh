@@ -13,8 +13,8 @@
 # Sets: collapse staticbed dam2d hydro3d (fast path against sph.rebuild=always), spheric, spheric_late (SPHERIC after
 # 2000 warm-up steps, t ~ 0.4 s: the surge has reached the obstacle), scaling2d (dam break, static bed), collapse2d
 # (column collapse at 4 mm ... 0.125 mm, adaptive dt), scaling3d (3D hydrostatic tank, 1e5 to 2e7 particles), double
-# (float then double on the same cases: needs BUILD_DOUBLE), cpu16 (needs BUILD_CPU). There is no two-phase 3D case:
-# column_collapse, static_bed and dry_collapse are 2D only.
+# (float then double on the same cases: needs BUILD_DOUBLE), cpu16 (needs BUILD_CPU). scaling3d also times the two-phase
+# static bed in 3D (periodic in x and y); the column collapse and the dry collapse are 2D only.
 # Environment: LOGDIR (last.txt, bench-full.txt, build.log; default $OUT), SMALL=1 (tiny sizes and step counts, to
 # check the script on a CPU build), DEADLINE (epoch seconds: a run whose estimate would end later is skipped and
 # logged), SKIP_BUILD=1 (never build gransph_bench here), NO_TABLE=1 (no table at the end), HEADER=0 (no GPU line),
@@ -185,7 +185,17 @@ for set in $SETS; do
         264    8  3 3 1 20" "
         8    100 20 3 0 3
         12   100 20 3 0 3")"
-      log "3D two phase: no case (column_collapse, static_bed and dry_collapse are 2D only)"
+      # Two-phase 3D: the static bed periodic in x and y (dp 1 mm, bed 5 cm under 11 cm of water, fixed dt 1e-5 s),
+      # n x n columns of 113 particles: 1.0e5 (30), 1.0e6 (94), 1.0e7 (298), 2.0e7 (421).
+      log "3D scaling, two phase: static bed (periodic in x and y), 1.0e5 to 2.0e7 particles"
+      # shellcheck disable=SC2086
+      SIZE_PARAM=scene.columns table_run scaling3d static_bed scene.dim=3 $STATIC_BED <<< "$(pick "
+        30   100 20 3 0 5
+        94    50 10 3 0 8
+        298   10  3 3 1 25
+        421    8  3 3 1 40" "
+        10    20  5 2 0 3
+        12    20  5 2 0 3")"
       ;;
     double)
       if [ -z "${BUILD_DOUBLE:-}" ] || ! "$BUILD_DOUBLE/benchmarks/gransph_bench" --list > /dev/null 2>&1; then

@@ -12,13 +12,13 @@
 namespace gransph::problems {
 
 /// Relative L2 error of p_s against (rho_s - rho_f) g (h_b - z) over the bed particles.
-inline double static_bed_pressure_error(const StaticBedConfig& c, const HostParticles<2>& p,
-                                        const std::vector<real>& ps) {
+template <int D>
+double static_bed_pressure_error(const StaticBedConfig& c, const HostParticles<D>& p, const std::vector<real>& ps) {
   double num = 0, den = 0;
   const double dr = c.material.rho_s - c.material.rho_f;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.type[i] != 0 || p.pos[i][1] > c.bed_height) continue;
-    const double ref = dr * c.g * (c.bed_height - p.pos[i][1]);
+    if (p.type[i] != 0 || p.pos[i][D - 1] > c.bed_height) continue;
+    const double ref = dr * c.g * (c.bed_height - p.pos[i][D - 1]);
     num += (ps[i] - ref) * (ps[i] - ref);
     den += ref * ref;
   }
@@ -28,12 +28,12 @@ inline double static_bed_pressure_error(const StaticBedConfig& c, const HostPart
 class StaticBedProblem : public Problem {
  public:
   static constexpr bool supports_2d = true;
-  static constexpr bool supports_3d = false;
+  static constexpr bool supports_3d = true;
   template <int D>
   using features = Features<D, Phases::two_phase, false, true>;  // dilatancy compiled in (c1K = 0 by default)
   std::string name() const override { return "static_bed"; }
   std::string description() const override {
-    return "A submerged granular bed (2D, periodic in x) initialised in the static state of the paper's §5.2: "
+    return "A submerged granular bed (2D periodic in x, or 3D periodic in x and y: scene.dim) initialised in the static state of the paper's §5.2: "
            "phi_s(z) from p_s0^e = (rho_s - rho_f) g (h - z), hydrostatic pore fluid. It must stay at rest.";
   }
   void declare(ParamSet& p) const override {
@@ -43,7 +43,9 @@ class StaticBedProblem : public Problem {
     p.add_real("scene.bed_height", c.bed_height, "m", "bed thickness h", 1e-6);
     p.add_real("scene.water_depth", c.water_depth, "m", "water depth H above the floor", 1e-6);
     p.add_real("scene.dp", c.dp, "m", "particle spacing", 1e-7);
+    p.add_int("scene.dim", 2, "-", "dimension (2 or 3; in 3D periodic in x and y, the vertical axis is z)", 2, 3);
     p.add_int("scene.columns", static_cast<long long>(c.columns), "-", "particles along the periodic x axis", 3);
+    p.add_int("scene.rows", 0, "-", "particles along the periodic y axis (3D; 0: as many as scene.columns)", 0);
     p.add_real("scene.gravity", c.g, "m/s^2", "gravitational acceleration", 0.0);
     p.add_int("wall.layers", c.wall_layers, "-", "wall particle layers", 1, 10);
   }
@@ -54,6 +56,7 @@ class StaticBedProblem : public Problem {
     c.water_depth = p.real("scene.water_depth");
     c.dp = p.real("scene.dp");
     c.columns = static_cast<double>(p.integer("scene.columns"));
+    c.rows = static_cast<double>(p.integer("scene.rows") > 0 ? p.integer("scene.rows") : p.integer("scene.columns"));
     c.g = p.real("scene.gravity");
     c.h_factor = p.real("sph.h_factor");
     c.wall_layers = static_cast<int>(p.integer("wall.layers"));
@@ -66,19 +69,28 @@ class StaticBedProblem : public Problem {
                                   " is too few: the periodic x axis must hold 3 neighbour cells of (1 + sph.cell_skin) 2h = " +
                                   std::to_string(cell) + " m, i.e. scene.columns >= " +
                                   std::to_string(static_cast<long long>(std::ceil(3 * cell / c.dp))));
+    if (p.integer("scene.dim") == 3 && c.rows * c.dp < 3 * cell)
+      throw std::invalid_argument("scene.rows = " + std::to_string(static_cast<long long>(c.rows)) +
+                                  " is too few: the periodic y axis must hold 3 neighbour cells, i.e. scene.rows >= " +
+                                  std::to_string(static_cast<long long>(std::ceil(3 * cell / c.dp))));
     check_initial_packing((c.material.rho_s - c.material.rho_f) * c.g * c.bed_height, c.material,
                           "the bed (scene.bed_height = " + std::to_string(c.bed_height) + " m)");
     return c;
   }
   template <int D>
   GranularScene<D> build(const ParamSet& p) const {
-    return build_static_bed(config(p));
+    return build_static_bed<D>(config(p));
   }
   template <int D>
   std::vector<ProbePoint<D>> probes(const ParamSet& p) const {
     const auto c = config(p);
-    return {ProbePoint<D>{"A", Vec<D, real>{{real(c.columns * c.dp / 2), real(c.dp)}}},
-            ProbePoint<D>{"mid", Vec<D, real>{{real(c.columns * c.dp / 2), real(c.bed_height / 2)}}}};
+    Vec<D, real> a = Vec<D, real>::zero();
+    a[0] = real(c.columns * c.dp / 2);
+    if (D == 3) a[1] = real(c.rows * c.dp / 2);
+    Vec<D, real> mid = a;
+    a[D - 1] = real(c.dp);
+    mid[D - 1] = real(c.bed_height / 2);
+    return {ProbePoint<D>{"A", a}, ProbePoint<D>{"mid", mid}};
   }
   template <int D, class S>
   void report(S& solver, const ParamSet& p, std::ostream& out) const {

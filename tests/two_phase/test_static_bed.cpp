@@ -14,11 +14,12 @@ namespace {
 struct Result {
   double l2, uf, us, dm, dphi;
 };
-Result settle(StaticBedConfig c, double t_end) {
-  auto s = build_static_bed(c);
-  GranularSolver<Features<2, Phases::two_phase, false, true>> solver(s.particles, s.domain, s.model, Numerics{});
+template <int D = 2>
+Result settle(StaticBedConfig c, double t_end, std::uint64_t max_steps = ~std::uint64_t(0)) {
+  auto s = build_static_bed<D>(c);
+  GranularSolver<Features<D, Phases::two_phase, false, true>> solver(s.particles, s.domain, s.model, Numerics{});
   const auto d0 = solver.diagnostics();
-  while (solver.time() < t_end) solver.step();
+  while (solver.time() < t_end && solver.steps() < max_steps) solver.step();
   solver.refresh();
   const auto d = solver.diagnostics();
   Result r;
@@ -27,9 +28,9 @@ Result settle(StaticBedConfig c, double t_end) {
   r.us = d.max_speed_solid;
   r.dm = d.fluid_mass - d0.fluid_mass;
   r.dphi = (d.solid_volume - d0.solid_volume) / d0.solid_volume;
-  std::printf("static bed (c1K = %g, floor %g 1/s): %llu steps, L2(p_s) = %.4g, max|u_f| = %.3g m/s, "
+  std::printf("static bed %dD (c1K = %g, floor %g 1/s): %llu steps, L2(p_s) = %.4g, max|u_f| = %.3g m/s, "
               "max|u_s| = %.3g m/s, solid volume change %.3g\n",
-              c.material.c1K, c.material.gammadot_floor, static_cast<unsigned long long>(solver.steps()), r.l2, r.uf,
+              D, c.material.c1K, c.material.gammadot_floor, static_cast<unsigned long long>(solver.steps()), r.l2, r.uf,
               r.us, r.dphi);
   return r;
 }
@@ -45,6 +46,25 @@ TEST(StaticBed, StaysStaticWithDilatancyOff) {
   EXPECT_LT(r.us, 1e-3);
   EXPECT_LT(std::fabs(r.dm), 1e-12 * (c.water_depth * c.columns * c.dp * c.material.rho_f));
   EXPECT_LT(std::fabs(r.dphi), kSolidVolumeTol);
+}
+
+// The same bed in 3D (periodic in x and y): the same static state, kept as well, with the same conservation. A small
+// bed (10 x 10 columns of 8 bed + 4 water particles) and 400 steps keep it cheap; against the 2D bed of the same
+// spacing and heights after the same steps, the p_s error is of the same size (3D has ~3x the neighbours).
+TEST(StaticBed, StaysStaticIn3D) {
+  StaticBedConfig c;
+  c.bed_height = 0.02;
+  c.water_depth = 0.03;
+  c.columns = 10;
+  c.rows = 10;
+  const auto r3 = settle<3>(c, 1.0, 400);
+  const auto r2 = settle<2>(c, 1.0, 400);
+  EXPECT_LT(r3.l2, 0.02);
+  EXPECT_LT(r3.l2, 2 * r2.l2 + 0.002);
+  EXPECT_LT(r3.uf, 1e-3);
+  EXPECT_LT(r3.us, 1e-3);
+  EXPECT_LT(std::fabs(r3.dm), 1e-12 * (c.water_depth * c.columns * c.rows * c.dp * c.dp * c.material.rho_f));
+  EXPECT_LT(std::fabs(r3.dphi), kSolidVolumeTol);
 }
 
 TEST(StaticBed, DilatancyOnStaysStaticAboveTheNoiseFloor) {
