@@ -42,17 +42,7 @@ inline Scene<2> build_dam_break(const DamBreakConfig& c) {
                     Vec<2, double>{{0, 0}}, Vec<2, double>{{c.tank_length, 2 * c.tank_height}}, dp, c.rho0);
   s.domain.lo = Vec<2, real>{{real(-wl), real(-wl)}};
   s.domain.hi = Vec<2, real>{{real(c.tank_length + wl), real(1.5 * c.tank_height)}};
-  FluidModel<2>& M = s.model;
-  M.eos = eos;
-  M.nu = real(c.nu);
-  M.alpha_av = real(c.alpha_av);
-  M.delta = real(0.1);
-  M.delta_hydrostatic = true;
-  M.gravity = Vec<2, real>{{0, real(-c.g)}};
-  M.body_force = Vec<2, real>::zero();
-  M.wall_model = c.wall_model;
-  M.kernel = c.kernel;
-  M.h = real(c.h_factor * dp);
+  s.model = free_surface_fluid_model<2>(eos, c.nu, c.alpha_av, c.g, c.wall_model, c.kernel, c.h_factor * dp);
   return s;
 }
 

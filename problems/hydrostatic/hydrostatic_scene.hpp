@@ -60,18 +60,7 @@ Scene<D> build_hydrostatic(const HydrostaticConfig& c) {
     s.domain.hi[a] = real((a == up) ? c.depth * 2 : whi[a]);
   }
   s.domain.periodic = 0;
-  FluidModel<D>& M = s.model;
-  M.eos = eos;
-  M.nu = real(c.nu);
-  M.alpha_av = real(c.alpha_av);
-  M.delta = real(0.1);
-  M.delta_hydrostatic = true;
-  M.gravity = Vec<D, real>::zero();
-  M.gravity[up] = real(-c.g);
-  M.body_force = Vec<D, real>::zero();
-  M.wall_model = c.wall_model;
-  M.kernel = c.kernel;
-  M.h = real(c.h_factor * dp);
+  s.model = free_surface_fluid_model<D>(eos, c.nu, c.alpha_av, c.g, c.wall_model, c.kernel, c.h_factor * dp, up);
   return s;
 }
 

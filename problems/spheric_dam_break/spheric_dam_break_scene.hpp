@@ -54,17 +54,7 @@ inline Scene<3> build_spheric_dam_break(const SphericDamBreakConfig& c) {
                             });
   s.domain.lo = Vec<3, real>{{real(-wl), real(-wl), real(-wl)}};
   s.domain.hi = Vec<3, real>{{real(L + wl), real(W + wl), real(1.5 * H)}};
-  FluidModel<3>& M = s.model;
-  M.eos = eos;
-  M.nu = real(c.nu);
-  M.alpha_av = real(c.alpha_av);
-  M.delta = real(0.1);
-  M.delta_hydrostatic = true;
-  M.gravity = Vec<3, real>{{0, 0, real(-c.g)}};
-  M.body_force = Vec<3, real>::zero();
-  M.wall_model = c.wall_model;
-  M.kernel = c.kernel;
-  M.h = real(c.h_factor * dp);
+  s.model = free_surface_fluid_model<3>(eos, c.nu, c.alpha_av, c.g, c.wall_model, c.kernel, c.h_factor * dp);
   return s;
 }
 

@@ -17,7 +17,7 @@
 #     PERF_BUILD_ROOT=/tmp/perf-builds OUT=/tmp/perf-out validation/device/call_perf.sh   # local check, CPU binaries
 #
 # Environment: BUDGET (s, default 460: no run may end later), RESERVE_CPU (s kept for cpu16 while the GPU sets run,
-# 60), SMALL=1 (tiny sizes and step counts), BUILD_MODE full | dry (configure, then list what would be built, and
+# 60), BUILD_ONLY=1 (build, then stop: see below), SMALL=1 (tiny sizes and step counts), BUILD_MODE full | dry (configure, then list what would be built, and
 # take binaries from USE_CUDA/USE_DOUBLE/USE_CPU) | none (only USE_*), PERF_BUILD_ROOT (build-perf), J_CUDA/J_DOUBLE/
 # J_CPU (build jobs, 8/3/5), AGREE_THREADS (OpenMP threads per CPU agreement run, 1; the six run at once), GPU_SETS,
 # EXTRA_SETS, WORK (scratch folder, /tmp/gransph-perf-work), FORCE_NJSON_SHIM=1 (test the nlohmann fallback), AGREE_SERIAL=1 (CPU agreement runs in turn), CPU_THREADS
@@ -125,6 +125,17 @@ else
   build cuda "$ROOT/cuda" cuda float "${J_CUDA:-8}" gransph_bench "${AGREE_TARGETS[@]}" &
   build double "$ROOT/cuda-double" cuda double "${J_DOUBLE:-3}" gransph_bench &
   build cpu "$ROOT/cpu" cpu float "${J_CPU:-5}" gransph_bench "${AGREE_TARGETS[@]}" &
+fi
+if [ "${BUILD_ONLY:-0}" = "1" ]; then
+  # The builds alone take most of one call at the device's build speed: build in one call, run in the next (the
+  # build folders survive while the machine stays warm), e.g.
+  #   BUILD_ONLY=1 validation/device/call_perf.sh                                   # call 1
+  #   BUILD_MODE=none USE_CUDA=build-perf/cuda USE_DOUBLE=build-perf/cuda-double USE_CPU=build-perf/cpu \
+  #     validation/device/call_perf.sh                                              # call 2, within the idle time
+  wait
+  for n in cuda double cpu; do log "$(cat "$WORK/build-$n.status" 2>/dev/null || echo "build $n: no status")"; done
+  part_end builds
+  exit 0
 fi
 if [ "$BUILD_MODE" = "full" ]; then
   CUDA="$ROOT/cuda"; DOUBLE="$ROOT/cuda-double"; CPU="$ROOT/cpu"

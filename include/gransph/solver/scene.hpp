@@ -29,4 +29,25 @@ void add_wall_shell(HostParticles<D>& p, const Vec<D, double>& lo, const Vec<D, 
   });
 }
 
+/// The fluid model of a free-surface water scene (tanks and dam breaks): Tait EOS, laminar + artificial viscosity,
+/// delta-SPH (0.1) with the hydrostatic part removed, gravity along -axis `up` (the last axis by default), no body
+/// force. One place for what the hydrostatic tank and both dam breaks share.
+template <int D>
+FluidModel<D> free_surface_fluid_model(const TaitEos& eos, double nu, double alpha_av, double g, WallModel wall_model,
+                                       KernelType kernel, double h, int up = D - 1) {
+  FluidModel<D> M{};
+  M.eos = eos;
+  M.nu = real(nu);
+  M.alpha_av = real(alpha_av);
+  M.delta = real(0.1);
+  M.delta_hydrostatic = true;
+  M.gravity = Vec<D, real>::zero();
+  M.gravity[up] = real(-g);
+  M.body_force = Vec<D, real>::zero();
+  M.wall_model = wall_model;
+  M.kernel = kernel;
+  M.h = real(h);
+  return M;
+}
+
 }  // namespace gransph
