@@ -126,14 +126,13 @@ double mean_neighbours(const HostParticles<D>& h, const Domain<D>& dom, real sup
   parallel_for("count_neighbours", n,
                CountNeighbours<D>{grid, ns.cell_start(), ns.cell_end(), sorted.data(), stype.data(), support * support,
                                   count.data()});
+  // The counts are in the sorted order (walls count 0): sum them all. (Until session 4 this summed c[i] where the
+  // unsorted h.type[i] was fluid, a wrong subset; the "neighbours" and pairs/s of earlier records are off by a few %.)
   const auto c = count.download();
   double sum = 0;
+  for (double v : c) sum += v;
   long long moving = 0;
-  for (std::size_t i = 0; i < h.size(); ++i)
-    if (h.type[i] == static_cast<std::uint8_t>(ParticleType::fluid)) {
-      sum += c[i];
-      ++moving;
-    }
+  for (auto t : h.type) moving += t == static_cast<std::uint8_t>(ParticleType::fluid);
   return moving ? sum / moving : 0.0;
 }
 

@@ -15,6 +15,10 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
   p.add_string("sph.kernel", "wendland", "smoothing kernel", {"wendland", "cubic"});
   p.add_real("sph.cell_skin", 0.1, "-",
              "neighbour cells are (1 + skin) 2h wide; the lists are rebuilt when a particle has moved h skin", 0.0, 1.0);
+  p.add_int("sph.cells_per_support", 1, "-",
+            "neighbour cells per kernel support (plus skin): 1 visits 3^D cells, 2 visits 5^D half-size cells "
+            "(fewer distance checks, more cell lookups; see docs/performance.md)",
+            1, 2);
   p.add_string("sph.rebuild", "skin",
                "when to rebuild the neighbour lists: skin (displacement check) or always (every step)", {"skin", "always"});
   p.add_string("wall.model", "adami", "wall treatment: adami (dummy particles, Adami et al. 2012) or dynamic",
@@ -44,6 +48,7 @@ Numerics numerics_from(const ParamSet& p) {
   n.dt_min = p.real("time.dt_min");
   n.cell_skin = p.real("sph.cell_skin");
   n.rebuild_every_step = p.string("sph.rebuild") == "always";
+  n.cells_per_support = static_cast<int>(p.integer("sph.cells_per_support"));
   return n;
 }
 

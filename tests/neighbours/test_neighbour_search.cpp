@@ -18,12 +18,14 @@ struct Case {
   Vec<D, real> lo, hi;
   unsigned periodic;
   real support;
+  int reach;  ///< cells per support (sph.cells_per_support)
 };
 
 template <int D>
-Case<D> make_case(unsigned seed, unsigned periodic, int n_random) {
+Case<D> make_case(unsigned seed, unsigned periodic, int n_random, int reach = 1) {
   Case<D> c;
   c.periodic = periodic;
+  c.reach = reach;
   c.support = real(0.1);
   for (int a = 0; a < D; ++a) {
     c.lo[a] = real(-0.3);
@@ -37,7 +39,7 @@ Case<D> make_case(unsigned seed, unsigned periodic, int n_random) {
     c.pos.push_back(x);
   }
   // Particles exactly on cell faces (multiples of the support from lo) and on the domain edges.
-  const auto grid = make_cell_grid<D, real>(c.lo, c.hi, periodic, c.support);
+  const auto grid = make_cell_grid<D, real>(c.lo, c.hi, periodic, c.support, reach);
   for (int k = 0; k < 40; ++k) {
     Vec<D, real> x;
     for (int a = 0; a < D; ++a) {
@@ -69,7 +71,7 @@ Case<D> make_case(unsigned seed, unsigned periodic, int n_random) {
 template <int D>
 void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0) {
   const index_t n = static_cast<index_t>(c.pos.size());
-  const auto grid = make_cell_grid<D, real>(c.lo, c.hi, c.periodic, real(c.support * (1 + skin)));
+  const auto grid = make_cell_grid<D, real>(c.lo, c.hi, c.periodic, real(c.support * (1 + skin)), c.reach);
   std::vector<std::uint8_t> type(n);
   std::vector<index_t> id(n);
   for (index_t i = 0; i < n; ++i) {
@@ -175,6 +177,21 @@ TEST(NeighbourSearch, SkinKeepsStaleLists2DPeriodicXY) {
 }
 TEST(NeighbourSearch, SkinKeepsStaleLists3DPeriodicAll) {
   check_against_brute_force(make_case<3>(13, 7u, 1500), 0.1, 3);
+}
+
+// Two cells per support (sph.cells_per_support = 2): 5^D half-size cells visited, the same pairs.
+TEST(NeighbourSearch, HalfCellsBruteForce2DOpen) { check_against_brute_force(make_case<2>(21, 0u, 800, 2)); }
+TEST(NeighbourSearch, HalfCellsBruteForce2DPeriodicXY) { check_against_brute_force(make_case<2>(22, 3u, 800, 2)); }
+TEST(NeighbourSearch, HalfCellsBruteForce3DPeriodicXZ) { check_against_brute_force(make_case<3>(23, 5u, 1500, 2)); }
+TEST(NeighbourSearch, HalfCellsSkinKeepsStaleLists3DPeriodicAll) {
+  check_against_brute_force(make_case<3>(24, 7u, 1500, 2), 0.1, 4);
+}
+TEST(NeighbourSearch, HalfCellsNeedFivePeriodicCellsAndReachOneOrTwo) {
+  Vec<2, real> lo{{0, 0}}, hi{{real(0.24), 1}};  // 4 cells of 0.06 >= 0.05: too few for reach 2
+  EXPECT_THROW((make_cell_grid<2, real>(lo, hi, 1u, real(0.1), 2)), std::invalid_argument);
+  hi[0] = real(0.26);  // 5 cells of 0.052
+  EXPECT_NO_THROW((make_cell_grid<2, real>(lo, hi, 1u, real(0.1), 2)));
+  EXPECT_THROW((make_cell_grid<2, real>(lo, hi, 1u, real(0.1), 3)), std::invalid_argument);
 }
 
 TEST(NeighbourSearch, RejectsPeriodicAxisWithFewerThanThreeCells) {

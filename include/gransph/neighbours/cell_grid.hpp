@@ -8,8 +8,10 @@
 
 namespace gransph {
 
-/// Uniform grid of cells covering the domain. Cells are at least as large as the kernel support (plus a skin),
-/// so all neighbours of a particle lie in its own cell and the 3^D - 1 adjacent ones. The grid describes one
+/// Uniform grid of cells covering the domain. `reach` cells span at least the kernel support (plus a skin), so all
+/// neighbours of a particle lie within `reach` cells of its own along each axis: reach 1 visits 3^D cells of size
+/// 2h(1 + skin), reach 2 visits 5^D cells of half that size — in 3D a cube of 166 h^3 instead of 287 h^3 around the
+/// kernel's 33.5 h^3 sphere, so 1.7x fewer candidates per neighbour for 4.6x more cell lookups. The grid describes one
 /// subdomain: a later multi-GPU split gives each rank its own origin and extent plus halo cells.
 template <int D, class T>
 struct CellGrid {
@@ -18,6 +20,7 @@ struct CellGrid {
   Vec<D, T> length;     ///< domain extent along each axis (the period on periodic axes)
   int n[D];             ///< number of cells along each axis
   unsigned periodic;    ///< bit a set when axis a is periodic
+  int reach;            ///< cells to visit on each side (1 or 2)
 
   GRANSPH_INLINE bool is_periodic(int a) const { return (periodic >> a) & 1u; }
   GRANSPH_INLINE index_t cell_count() const {
@@ -70,19 +73,19 @@ struct CellGrid {
 /// Sentinel for an empty cell in the cell start table.
 constexpr index_t kEmptyCell = 0xffffffffu;
 
-/// Calls fn(b, r_ab, r2) for every particle b with |r_a - r_b|^2 < support^2 (including b == a, with r2 = 0),
-/// visiting cells and, inside a cell, particles in sorted order so that sums are deterministic.
-template <int D, class T, class Fn>
-GRANSPH_INLINE void for_each_neighbour(const CellGrid<D, T>& g, const index_t* cell_start, const index_t* cell_end,
-                                       const Vec<D, T>* pos, const Vec<D, T>& xa, T support2, Fn&& fn) {
-  int ca[D];
-  for (int a = 0; a < D; ++a) ca[a] = g.coord(xa[a], a);
-  int o[3] = {-1, -1, -1};
-  const int ncomb = (D == 2) ? 9 : 27;
+namespace detail {
+/// The neighbour loop over the (2R + 1)^D cells around the cell coordinate ca.
+template <int R, int D, class T, class Fn>
+GRANSPH_INLINE void for_each_neighbour_within(const CellGrid<D, T>& g, const index_t* cell_start,
+                                              const index_t* cell_end, const Vec<D, T>* pos, const Vec<D, T>& xa,
+                                              const int* ca, T support2, Fn& fn) {
+  constexpr int W = 2 * R + 1;
+  constexpr int ncomb = (D == 2) ? W * W : W * W * W;
   for (int k = 0; k < ncomb; ++k) {
-    o[0] = k % 3 - 1;
-    o[1] = (k / 3) % 3 - 1;
-    if (D == 3) o[2] = k / 9 - 1;
+    int o[3];
+    o[0] = k % W - R;
+    o[1] = (k / W) % W - R;
+    o[2] = (D == 3) ? k / (W * W) - R : 0;
     int c[D];
     bool inside = true;
     for (int a = 0; a < D; ++a) {
@@ -103,6 +106,18 @@ GRANSPH_INLINE void for_each_neighbour(const CellGrid<D, T>& g, const index_t* c
       if (r2 < support2) fn(b, r, r2);
     }
   }
+}
+}  // namespace detail
+
+/// Calls fn(b, r_ab, r2) for every particle b with |r_a - r_b|^2 < support^2 (including b == a, with r2 = 0),
+/// visiting cells and, inside a cell, particles in sorted order so that sums are deterministic.
+template <int D, class T, class Fn>
+GRANSPH_INLINE void for_each_neighbour(const CellGrid<D, T>& g, const index_t* cell_start, const index_t* cell_end,
+                                       const Vec<D, T>* pos, const Vec<D, T>& xa, T support2, Fn&& fn) {
+  int ca[D];
+  for (int a = 0; a < D; ++a) ca[a] = g.coord(xa[a], a);
+  if (g.reach == 2) detail::for_each_neighbour_within<2>(g, cell_start, cell_end, pos, xa, ca, support2, fn);
+  else detail::for_each_neighbour_within<1>(g, cell_start, cell_end, pos, xa, ca, support2, fn);
 }
 
 }  // namespace gransph

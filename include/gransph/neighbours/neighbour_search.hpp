@@ -11,32 +11,41 @@
 
 namespace gransph {
 
-/// Builds a grid over [lo, hi] whose cells are at least `min_cell` wide. Non-periodic axes get one extra cell on
-/// each side so that particles slightly outside are still binned; periodic axes are divided exactly into
-/// n >= 3 cells of their period (fewer would make a cell its own neighbour twice).
+/// Builds a grid over [lo, hi] in which `reach` cells (1 or 2) span at least `min_cell` (the support plus skin).
+/// Non-periodic axes get `reach` extra cells on each side so that particles slightly outside are still binned;
+/// periodic axes are divided exactly into n >= 2 reach + 1 cells of their period (fewer would make a cell its own
+/// neighbour twice).
 template <int D, class T>
-CellGrid<D, T> make_cell_grid(const Vec<D, T>& lo, const Vec<D, T>& hi, unsigned periodic_mask, T min_cell) {
+CellGrid<D, T> make_cell_grid(const Vec<D, T>& lo, const Vec<D, T>& hi, unsigned periodic_mask, T min_cell,
+                              int reach = 1) {
   if (!(min_cell > T(0))) throw std::invalid_argument("make_cell_grid: the cell size must be positive");
+  if (reach != 1 && reach != 2)
+    throw std::invalid_argument("make_cell_grid: cells per support must be 1 or 2 (sph.cells_per_support), not " +
+                                std::to_string(reach));
+  const T support = min_cell;
+  min_cell = support / T(reach);
   CellGrid<D, T> g{};
   g.periodic = periodic_mask;
+  g.reach = reach;
   for (int a = 0; a < D; ++a) {
     const T L = hi[a] - lo[a];
     if (!(L > T(0))) throw std::invalid_argument("make_cell_grid: empty domain along axis " + std::to_string(a));
     if (g.is_periodic(a)) {
       const int n = static_cast<int>(std::floor(L / min_cell));
-      if (n < 3)
+      if (n < 2 * reach + 1)
         throw std::invalid_argument("make_cell_grid: periodic axis " + std::to_string(a) + " of length " +
-                                    std::to_string(L) + " holds fewer than 3 cells of size " +
-                                    std::to_string(min_cell) + "; make the domain longer or the kernel smaller");
+                                    std::to_string(L) + " holds fewer than " + std::to_string(2 * reach + 1) +
+                                    " cells of size " + std::to_string(min_cell) +
+                                    "; make the domain longer or the kernel smaller");
       g.n[a] = n;
       g.cell[a] = L / T(n);
       g.origin[a] = lo[a];
       g.length[a] = L;
     } else {
-      const int n = static_cast<int>(std::ceil(L / min_cell)) + 2;
+      const int n = static_cast<int>(std::ceil(L / min_cell)) + 2 * reach;
       g.n[a] = n;
       g.cell[a] = min_cell;
-      g.origin[a] = lo[a] - min_cell;
+      g.origin[a] = lo[a] - T(reach) * min_cell;
       g.length[a] = T(n) * min_cell;
     }
   }

@@ -45,6 +45,7 @@ struct Numerics {
   double dt_min = 1e-12;       ///< the run stops if the adaptive dt falls below this [s]
   double cell_skin = 0.1;      ///< cells are (1 + skin) 2h; the lists are rebuilt when a particle moved h skin
   bool rebuild_every_step = false;  ///< true: rebuild the cell lists before every step (no skin check)
+  int cells_per_support = 1;        ///< 1: cells of (1 + skin) 2h, 3^D visited; 2: half that, 5^D visited
 };
 
 
@@ -151,7 +152,7 @@ class FluidSolver {
     if (particles.size() >= (1u << 29)) throw std::invalid_argument("more than 2^29 particles");
     model_.eta2 = real(0.01) * model_.h * model_.h;
     const real cell = real(2) * model_.h * real(1.0 + num_.cell_skin);
-    grid_ = make_cell_grid<D, real>(domain.lo, domain.hi, domain.periodic, cell);
+    grid_ = make_cell_grid<D, real>(domain.lo, domain.hi, domain.periodic, cell, num_.cells_per_support);
     store_.upload(particles);
     nb_.configure(grid_, model_.h, num_.cell_skin, num_.rebuild_every_step);
     n_ = store_.size();
