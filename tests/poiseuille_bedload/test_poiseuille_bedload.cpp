@@ -242,6 +242,16 @@ TEST(PoiseuilleBedload, CoarseRunApproachesAnalyticProfile) {
   EXPECT_LT(h["u_s_surface"].back(), 2.0 * as.u_hp)
       << "the bed is dragged by the fluid layer (see the issue-4 report: solid viscous term couples to neighbours "
          "without grains)";
+  // 5. No grains leak into the fluid layer: the bins above the bed hold (sum of their mean phi_s) 2.6e-8 at 0.5 s.
+  //    With granular.donor_limit = 1e-3 they held 2.3e-7 here and kept growing (4e-3 at 8 s at 1.5 mm): a dilute
+  //    particle below the limit received grains in full but gave them back only in part (docs/model.md).
+  BedloadProfile fin;
+  double tf = 0;
+  ASSERT_TRUE(read_profile_csv((d / "profile_final.csv").string(), fin, tf));
+  double above = 0;
+  for (std::size_t j = 0; j < fin.z.size(); ++j)
+    if (fin.z[j] > c.bed_height && std::isfinite(fin.phi_s[j])) above += fin.phi_s[j];
+  EXPECT_LT(above, 1e-7) << "grains leak into the fluid layer above the bed";
   if (!HasFailure()) fs::remove_all(d);
 }
 

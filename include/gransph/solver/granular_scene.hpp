@@ -24,7 +24,7 @@ struct GranularMaterial {
   closures::StaticPressureForm static_form = closures::StaticPressureForm::Power37;
   double c1K = 0, c2 = 0.1, phi_c0 = 0.58, gammadot_floor = 0;
   double c3 = 2.5, c4 = 0.1, phi0 = 0.61, gap_floor = 1e-3;
-  double phi_donor = 1e-3;  ///< granular.donor_limit (0: the plain central solid flux)
+  double phi_donor = 1e-6;  ///< granular.donor_limit (0: the plain central solid flux)
   double mu1 = 0.364 /* tan 20 deg */, mu2 = 0.8, sqrt_I0 = 0.005;
   closures::FrictionReading reading = closures::FrictionReading::A;
   double S_floor = 1e-6, nu_max = 0.085;
