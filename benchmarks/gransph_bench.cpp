@@ -127,7 +127,7 @@ double mean_neighbours(const HostParticles<D>& h, const Domain<D>& dom, real sup
                CountNeighbours<D>{grid, ns.cell_start(), ns.cell_end(), sorted.data(), stype.data(), support * support,
                                   count.data()});
   // The counts are in the sorted order (walls count 0): sum them all. (Until session 4 this summed c[i] where the
-  // unsorted h.type[i] was fluid, a wrong subset; the "neighbours" and pairs/s of earlier records are off by a few %.)
+  // unsorted h.type[i] was fluid, a wrong subset; the "neighbours" and pairs/s of earlier records are off by 1-5 % in 2D and 20-35 % in 3D.)
   const auto c = count.download();
   double sum = 0;
   for (double v : c) sum += v;

@@ -55,8 +55,11 @@ GRANSPH_INLINE real solid_pair_eta(real eta_a, real eta_b) {
 /// (the central flux). The donor (a when c > 0, else b) gives only min(1, phi_s,donor / phi_donor) of it, so a particle
 /// without grains gives none: the central flux alone lets a settling bed draw grains out of the empty particles above
 /// it (they go negative while, in float, the bed's gain on its much larger Phi rounds away: -2.1e-4 of the solid in
-/// 1 s of the static bed). Both particles of a pair see c with opposite signs exactly, pick the same donor and scale by
-/// the same factor: the flux stays antisymmetric. phi_donor <= 0: the plain central flux.
+/// 1 s of the static bed). Both particles of a pair see c with opposite signs, pick the same donor and scale by the
+/// same factor: the flux stays antisymmetric (exactly on the CPU build, where nothing is FMA-contracted; nvcc may fuse
+/// q_a + q_b differently on the two sides, a difference of an ulp of c). phi_donor <= 0: the plain central flux.
+/// A limiter is a one-way valve below phi_donor (a particle there receives in full and gives in part), hence the
+/// small default, 1e-6.
 GRANSPH_INLINE real solid_pair_flux(real c, real phi_a, real phi_b, real phi_donor) {
   if (!(phi_donor > real(0))) return -c;
   const real phi_give = c > real(0) ? phi_a : phi_b;

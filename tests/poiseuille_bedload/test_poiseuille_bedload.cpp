@@ -96,7 +96,8 @@ void expect_same_checkpoint(const fs::path& a_file, const fs::path& b_file) {
   const auto ida = a.field("id").to_vector<index_t>(), idb = b.field("id").to_vector<index_t>();
   std::map<index_t, std::size_t> where;
   for (std::size_t i = 0; i < idb.size(); ++i) where[idb[i]] = i;
-  for (const char* name : {"position", "velocity", "solid_velocity", "solid_volume", "density", "pressure", "mass"}) {
+  for (const char* name : {"position", "velocity", "solid_velocity", "solid_volume", "solid_volume_carry", "density",
+                           "pressure", "mass"}) {
     const auto& fa = a.field(name);
     const auto& fb = b.field(name);
     ASSERT_EQ(fa.bytes.size(), fb.bytes.size()) << name;

@@ -350,7 +350,8 @@ class GranularSolver {
       const double ms = kTwoPhase ? double(p.solid_volume[i]) * rho_s : double(p.mass[i]);
       switch (what) {
         case 0: return double(p.mass[i]);
-        case 1: return kTwoPhase ? double(p.solid_volume[i]) : double(p.mass[i]) / rho_s;
+        // Phi less its Kahan carry: the compensated total (the carry holds what Phi's last sums over-stored).
+        case 1: return kTwoPhase ? double(p.solid_volume[i]) - double(p.solid_carry[i]) : double(p.mass[i]) / rho_s;
         case 2: return 0.5 * double(p.mass[i]) * double(norm2(p.vel[i]));
         case 3: return 0.5 * ms * double(norm2(us));
         default: {

@@ -10,7 +10,9 @@
 
 namespace gransph {
 
-/// Content version of the solver's checkpoints: bump when the saved field set changes.
+/// Content version of the solver's checkpoints: bump when the saved field set changes in a way an older reader or
+/// writer cannot follow. (Fields only added and optional on reading, like `solid_volume_carry`, which an older
+/// checkpoint lacks and which is then zero, keep the version.)
 constexpr int kCheckpointFormatVersion = 1;
 
 /// Name of the real type of this build ("float" or "double"), recorded in checkpoints.
