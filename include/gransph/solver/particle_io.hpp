@@ -51,8 +51,6 @@ void make_field_views(FrameFields<D>& f) {
   if (!p.vel_s.empty()) f.views.push_back(io::make_field("solid_velocity", &p.vel_s[0][0], n, D, "m/s"));
   if (!p.solid_volume.empty())
     f.views.push_back(io::make_field("solid_volume", p.solid_volume.data(), n, 1, D == 2 ? "m^2" : "m^3"));
-  if (p.solid_carry.size() == n)  // needed for a bit-for-bit resume; tiny (below Phi's ulp)
-    f.views.push_back(io::make_field("solid_volume_carry", p.solid_carry.data(), n, 1, D == 2 ? "m^2" : "m^3"));
   for (std::size_t k = 0; k < f.extra.size(); ++k)
     f.views.push_back(io::make_field(f.extra_names[k], f.extra[k].data(), n, 1, f.extra_units[k]));
 }
@@ -71,7 +69,17 @@ std::vector<Vec<D, real>> vectors_from_checkpoint(const io::Checkpoint& c, const
   return out;
 }
 
-/// Rebuilds a particle set from a checkpoint (the fields make_field_views writes).
+/// Adds what only a checkpoint needs to the views of `f` (after make_field_views): the Kahan carry of Phi, without
+/// which a resumed run would not be bit-for-bit the uninterrupted one. Frames leave it out (it is below Phi's ulp).
+template <int D>
+void add_checkpoint_field_views(FrameFields<D>& f) {
+  const auto& p = f.p;
+  if (p.solid_carry.size() == p.size())
+    f.views.push_back(
+        io::make_field("solid_volume_carry", p.solid_carry.data(), p.size(), 1, D == 2 ? "m^2" : "m^3"));
+}
+
+/// Rebuilds a particle set from a checkpoint (the fields make_field_views and add_checkpoint_field_views write).
 template <int D>
 HostParticles<D> particles_from_checkpoint(const io::Checkpoint& c) {
   HostParticles<D> p;

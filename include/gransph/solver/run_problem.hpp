@@ -154,6 +154,7 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
   auto write_checkpoint = [&](const fs::path& file) {
     FrameFields<D> f;
     Out::frame(s, f);
+    add_checkpoint_field_views(f);
     f.views.push_back(io::make_field("series_diagnostics", diag_rows.data(), diag_rows.size() / dcols.size(),
                                      static_cast<int>(dcols.size()), "-"));
     if (probes)
