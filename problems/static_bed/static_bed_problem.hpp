@@ -64,15 +64,17 @@ class StaticBedProblem : public Problem {
     if (c.bed_height > c.water_depth) throw std::invalid_argument("scene.bed_height exceeds scene.water_depth");
     if (2 * c.dp > c.bed_height) throw std::invalid_argument("scene.dp is larger than half the bed");
     const double cell = 2 * c.h_factor * c.dp * (1 + p.real("sph.cell_skin"));
-    if (c.columns * c.dp < 3 * cell)
-      throw std::invalid_argument("scene.columns = " + std::to_string(p.integer("scene.columns")) +
-                                  " is too few: the periodic x axis must hold 3 neighbour cells of (1 + sph.cell_skin) 2h = " +
-                                  std::to_string(cell) + " m, i.e. scene.columns >= " +
-                                  std::to_string(static_cast<long long>(std::ceil(3 * cell / c.dp))));
-    if (p.integer("scene.dim") == 3 && c.rows * c.dp < 3 * cell)
-      throw std::invalid_argument("scene.rows = " + std::to_string(static_cast<long long>(c.rows)) +
-                                  " is too few: the periodic y axis must hold 3 neighbour cells, i.e. scene.rows >= " +
-                                  std::to_string(static_cast<long long>(std::ceil(3 * cell / c.dp))));
+    // Each periodic axis must hold 3 neighbour cells (named here, before make_cell_grid's generic refusal).
+    auto check_periodic_axis = [&](const char* key, const char* axis, double count) {
+      if (count * c.dp < 3 * cell)
+        throw std::invalid_argument(std::string(key) + " = " + std::to_string(static_cast<long long>(count)) +
+                                    " is too few: the periodic " + axis +
+                                    " axis must hold 3 neighbour cells of (1 + sph.cell_skin) 2h = " +
+                                    std::to_string(cell) + " m, i.e. " + key + " >= " +
+                                    std::to_string(static_cast<long long>(std::ceil(3 * cell / c.dp))));
+    };
+    check_periodic_axis("scene.columns", "x", c.columns);
+    if (p.integer("scene.dim") == 3) check_periodic_axis("scene.rows", "y", c.rows);
     check_initial_packing((c.material.rho_s - c.material.rho_f) * c.g * c.bed_height, c.material,
                           "the bed (scene.bed_height = " + std::to_string(c.bed_height) + " m)");
     return c;

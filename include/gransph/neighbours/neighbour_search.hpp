@@ -11,19 +11,18 @@
 
 namespace gransph {
 
-/// Builds a grid over [lo, hi] in which `reach` cells (1 or 2) span at least `min_cell` (the support plus skin).
+/// Builds a grid over [lo, hi] in which `reach` cells (1 or 2) span at least `span` (the support plus skin).
 /// Non-periodic axes get `reach` extra cells on each side so that particles slightly outside are still binned;
 /// periodic axes are divided exactly into n >= 2 reach + 1 cells of their period (fewer would make a cell its own
 /// neighbour twice).
 template <int D, class T>
-CellGrid<D, T> make_cell_grid(const Vec<D, T>& lo, const Vec<D, T>& hi, unsigned periodic_mask, T min_cell,
+CellGrid<D, T> make_cell_grid(const Vec<D, T>& lo, const Vec<D, T>& hi, unsigned periodic_mask, T span,
                               int reach = 1) {
-  if (!(min_cell > T(0))) throw std::invalid_argument("make_cell_grid: the cell size must be positive");
+  if (!(span > T(0))) throw std::invalid_argument("make_cell_grid: the cell size must be positive");
   if (reach != 1 && reach != 2)
     throw std::invalid_argument("make_cell_grid: cells per support must be 1 or 2 (sph.cells_per_support), not " +
                                 std::to_string(reach));
-  const T support = min_cell;
-  min_cell = support / T(reach);
+  const T min_cell = span / T(reach);
   CellGrid<D, T> g{};
   g.periodic = periodic_mask;
   g.reach = reach;
