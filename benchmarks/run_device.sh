@@ -10,7 +10,8 @@
 #   SETS=cpu16 BUILD_CPU=build/cpu ...                 # OpenMP scaling of the CPU build (1, 2, 4, 8, 16 threads)
 #   validation/device/call_perf.sh runs all of these in one device call (builds included).
 #
-# Sets: collapse staticbed dam2d hydro3d (fast path against sph.rebuild=always), spheric, spheric_late (SPHERIC after
+# Sets: collapse staticbed dam2d hydro3d (fast path against sph.rebuild=always), lanes (wall list, lanes per particle,
+# fixed-dt check interval, cells per support, A/B), scaling3d_tp (the two-phase half of scaling3d), spheric, spheric_late (SPHERIC after
 # 2000 warm-up steps, t ~ 0.4 s: the surge has reached the obstacle), scaling2d (dam break, static bed), collapse2d
 # (column collapse at 4 mm ... 0.125 mm, adaptive dt), scaling3d (3D hydrostatic tank, 1e5 to 2e7 particles), double
 # (float then double on the same cases: needs BUILD_DOUBLE), cpu16 (needs BUILD_CPU). scaling3d also times the two-phase
@@ -187,6 +188,43 @@ for set in $SETS; do
         12   100 20 3 0 3")"
       # Two-phase 3D: the static bed periodic in x and y (dp 1 mm, bed 5 cm under 11 cm of water, fixed dt 1e-5 s),
       # n x n columns of 113 particles: 1.0e5 (30), 1.0e6 (94), 1.0e7 (298), 2.0e7 (421).
+      log "3D scaling, two phase: static bed (periodic in x and y), 1.0e5 to 2.0e7 particles"
+      # shellcheck disable=SC2086
+      SIZE_PARAM=scene.columns table_run scaling3d static_bed scene.dim=3 $STATIC_BED <<< "$(pick "
+        30   100 20 3 0 5
+        94    50 10 3 0 8
+        298   10  3 3 1 25
+        421    8  3 3 1 40" "
+        10    20  5 2 0 3
+        12    20  5 2 0 3")"
+      ;;
+    lanes)
+      # Fast path, step 3 (docs/performance.md): the wall passes over a wall list with a team of lanes per wall, a
+      # team of lanes per particle in the mixture/fluid passes, and step 4, the fixed-dt check interval. Each line
+      # changes one thing from the line before; "ref" is the pre-session-5 code path.
+      log "fast path steps 3-4: wall list, lanes per particle, fixed-dt check interval (two-phase collapse, SPHERIC)"
+      cc="scene.dp=$(pick 0.001 0.004) time.fixed_dt=1e-5"
+      ref="gpu.wall_list=false gpu.wall_lanes=1 gpu.lanes=1 time.fixed_dt_check_interval=1"
+      # shellcheck disable=SC2086
+      {
+        W=50 R=5 EST=4 bench lanes:ref column_collapse 400 $cc $ref
+        W=50 R=5 EST=4 bench lanes:list column_collapse 400 $cc gpu.wall_list=true gpu.wall_lanes=1 gpu.lanes=1 time.fixed_dt_check_interval=1
+        W=50 R=5 EST=4 bench lanes:list+wl8 column_collapse 400 $cc gpu.wall_lanes=8 gpu.lanes=1 time.fixed_dt_check_interval=1
+        W=50 R=5 EST=4 bench lanes:+ci16 column_collapse 400 $cc gpu.wall_lanes=8 gpu.lanes=1 time.fixed_dt_check_interval=16
+        for L in 2 4 8; do W=50 R=5 EST=4 bench lanes:L$L column_collapse 400 $cc gpu.wall_lanes=8 gpu.lanes=$L; done
+        W=50 R=5 EST=4 bench lanes:wl32 column_collapse 400 $cc gpu.wall_lanes=32 gpu.lanes=1
+        W=50 R=5 EST=4 bench lanes:cps2 column_collapse 400 $cc sph.cells_per_support=2
+        # the paper's spacing, 2 mm (~27 k particles): the small-problem case lanes are meant for
+        W=50 R=5 EST=4 bench lanes:ref column_collapse 400 "scene.dp=$(pick 0.002 0.006)" time.fixed_dt=1e-5 $ref
+        for L in 1 2 4 8; do W=50 R=5 EST=4 bench lanes:L$L column_collapse 400 "scene.dp=$(pick 0.002 0.006)" time.fixed_dt=1e-5 gpu.lanes=$L; done
+        # single phase 3D at 1.4 M (the GPU is full here: lanes change the memory access, not the occupancy)
+        sp="scene.dp=$(pick 0.0094 0.04)"
+        W=30 R=3 EST=10 bench lanes:ref spheric_dam_break 50 $sp gpu.wall_list=false gpu.wall_lanes=1 gpu.lanes=1
+        for L in 1 2 4 8; do W=30 R=3 EST=10 bench lanes:L$L spheric_dam_break 50 $sp gpu.lanes=$L; done
+        W=30 R=3 EST=10 bench lanes:cps2 spheric_dam_break 50 $sp sph.cells_per_support=2
+      }
+      ;;
+    scaling3d_tp)
       log "3D scaling, two phase: static bed (periodic in x and y), 1.0e5 to 2.0e7 particles"
       # shellcheck disable=SC2086
       SIZE_PARAM=scene.columns table_run scaling3d static_bed scene.dim=3 $STATIC_BED <<< "$(pick "

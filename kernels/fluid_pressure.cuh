@@ -31,13 +31,13 @@ struct AdamiWallState {
   SmoothingKernel<D, real> kernel;
   TaitEos eos;
   Vec<D, real> gravity;
-  GRANSPH_HD void operator()(index_t a) const {
+  GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     if (p.type[a] != static_cast<std::uint8_t>(ParticleType::wall)) return;
     const Vec<D, real> xa = p.pos[a];
     real sw = 0, spw = 0;
     Vec<D, real> srw = Vec<D, real>::zero(), svw = Vec<D, real>::zero();
     const real s = kernel.support();
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, [&](index_t b, const Vec<D, real>& r, real r2) {
+    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (p.type[b] == static_cast<std::uint8_t>(ParticleType::wall)) return;
       const real w = kernel.W(sqrt(r2));
       sw += w;
@@ -45,6 +45,10 @@ struct AdamiWallState {
       srw += r * (p.rho[b] * w);
       svw += p.vel[b] * w;
     });
+    sw = lane_sum(L, sw);
+    spw = lane_sum(L, spw);
+    srw = lane_sum(L, srw);
+    svw = lane_sum(L, svw);
     const Vec<D, real> uw = p.vel[a];
     if (sw > real(0)) {
       const real pw = (spw + dot(gravity, srw)) / sw;

@@ -26,7 +26,8 @@ struct FluidRates {
   const index_t* cell_end;
   FluidModel<D> m;
 
-  GRANSPH_HD void operator()(index_t a) const {
+  /// A team of lanes (lanes.hpp) shares the neighbour sums of particle a.
+  GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     const bool wall_a = p.type[a] == kWall;
     const SmoothingKernel<D, real> W(m.kernel, m.h);
@@ -43,11 +44,12 @@ struct FluidRates {
     if (wall_a) {
       // Dynamic boundary particles solve continuity with their fluid neighbours; Adami walls need no rates.
       if (m.wall_model == WallModel::dynamic) {
-        for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, [&](index_t b, const Vec<D, real>& r, real r2) {
+        for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
           if (p.type[b] == kWall) return;
           const Vec<D, real> gw = r * W.F(sqrt(r2));
           drho += p.mass[b] * dot(va - p.vel[b], gw);
         });
+        drho = lane_sum(L, drho);
       }
       p.drho[a] = drho;
       p.acc[a] = acc;
@@ -55,7 +57,7 @@ struct FluidRates {
     }
     const real pa_rho2 = pa / (rhoa * rhoa);
     const real mua = rhoa * m.nu;
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, [&](index_t b, const Vec<D, real>& r, real r2) {
+    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
       const bool wall_b = p.type[b] == kWall;
       const real rr = sqrt(r2);
@@ -91,6 +93,8 @@ struct FluidRates {
         }
       }
     });
+    drho = lane_sum(L, drho);
+    acc = lane_sum(L, acc);
     acc += m.gravity;
     acc += m.body_force;
     p.drho[a] = drho;

@@ -99,7 +99,9 @@ struct GranularStrain {
   const index_t* cell_start;
   const index_t* cell_end;
   GranularModel<D> m;
-  GRANSPH_HD void operator()(index_t a) const {
+  /// With a team of lanes (lanes.hpp) the neighbour sums are shared; every lane then evaluates the closures on the
+  /// same sums and writes the same values.
+  GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     if (p.type[a] == kWall) return;
     const SmoothingKernel<D, real> W(m.kernel, m.h);
@@ -109,7 +111,7 @@ struct GranularStrain {
     const Vec<D, real> usa = TwoPhase ? p.vel_s[a] : p.vel[a];
     const Vec<D, real> ufa = p.vel[a];
     Mat<D, real> gs = Mat<D, real>::zero(), gf = Mat<D, real>::zero();
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, [&](index_t b, const Vec<D, real>& r, real r2) {
+    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
       const bool wall_b = p.type[b] == kWall;
       const real Vb = p.mass[b] / p.rho[b];
@@ -135,6 +137,8 @@ struct GranularStrain {
           for (int j = 0; j < D; ++j) gf(i, j) += duf[i] * gw[j];
       }
     });
+    gs = lane_sum(L, gs);
+    if (TwoPhase && Turbulence) gf = lane_sum(L, gf);
     const real phi = g.phi_s[a];
     const real normS = strain_rate_norm<D>(gs);
     const real gd = real(2) * normS;

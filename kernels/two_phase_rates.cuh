@@ -28,7 +28,8 @@ struct GranularRates {
   GranularModel<D> m;
   real alpha_av;  ///< artificial viscosity (dry granular)
 
-  GRANSPH_HD void operator()(index_t a) const {
+  /// A team of lanes (lanes.hpp) shares the neighbour sums of particle a.
+  GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     if (p.type[a] == kWall) {
       p.drho[a] = 0;
@@ -39,11 +40,11 @@ struct GranularRates {
       }
       return;
     }
-    if constexpr (TwoPhase) two_phase(a);
-    else dry(a);
+    if constexpr (TwoPhase) two_phase(a, L);
+    else dry(a, L);
   }
 
-  GRANSPH_HD void two_phase(index_t a) const {
+  GRANSPH_HD void two_phase(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
@@ -58,7 +59,7 @@ struct GranularRates {
     const real c0 = m.eos.c0, rho0 = m.eos.rho0, inv_c02 = real(1) / (c0 * c0);
     real drho = 0, dphi = 0;
     Vec<D, real> G = Vec<D, real>::zero(), af = Vec<D, real>::zero(), as = Vec<D, real>::zero();
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, [&](index_t b, const Vec<D, real>& r, real r2) {
+    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
       const bool wall_b = p.type[b] == kWall;
       const real F = W.F(sqrt(r2));
@@ -90,6 +91,11 @@ struct GranularRates {
         }
       }
     });
+    drho = lane_sum(L, drho);
+    dphi = lane_sum(L, dphi);
+    G = lane_sum(L, G);
+    af = lane_sum(L, af);
+    as = lane_sum(L, as);
     const real inv_rs = real(1) / m.rho_s;
     af = af - G * (real(1) / rfa) + m.gravity + m.mean_pressure_gradient * (real(1) / rfa);
     if (solid_a) as = as * inv_rs - G * inv_rs + m.gravity + m.mean_pressure_gradient * inv_rs;
@@ -103,7 +109,7 @@ struct GranularRates {
   /// Dry granular: the particles are the grains; rho~ = phi_s rho_s, p = p_s, and the stress enters in the
   /// conservative symmetric form du/dt = -sum m_b (p_a/rho~_a^2 + p_b/rho~_b^2) grad W
   ///   + sum m_b (eta_a + eta_b) F u_ab / (rho~_a rho~_b) + g, with eta = rho~ nu_s.
-  GRANSPH_HD void dry(index_t a) const {
+  GRANSPH_HD void dry(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
@@ -114,7 +120,7 @@ struct GranularRates {
     real drho = 0;
     Vec<D, real> acc = Vec<D, real>::zero();
     const real c_ref = m.eos.c0;
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, [&](index_t b, const Vec<D, real>& r, real r2) {
+    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
       const bool wall_b = p.type[b] == kWall;
       const real F = W.F(sqrt(r2));
@@ -134,6 +140,8 @@ struct GranularRates {
         }
       }
     });
+    drho = lane_sum(L, drho);
+    acc = lane_sum(L, acc);
     p.drho[a] = drho;
     p.acc[a] = acc + m.gravity;
   }

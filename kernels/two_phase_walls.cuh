@@ -9,6 +9,7 @@ namespace gransph::kernels {
 
 /// Pass A (before the strain pass): no-slip ghost velocities 2 u_wall - <u> of both phases and, two-phase, the fluid
 /// pressure p_w = (sum p_f W + g . sum rho_f r_wb W) / sum W with rho_w from the inverse EOS.
+/// Both passes run over the wall particles only (the solver's wall list), each with a team of lanes (lanes.hpp).
 template <int D, bool TwoPhase>
 struct GranularWallsA {
   ParticleView<D> p;
@@ -17,14 +18,14 @@ struct GranularWallsA {
   const index_t* cell_start;
   const index_t* cell_end;
   GranularModel<D> m;
-  GRANSPH_HD void operator()(index_t a) const {
+  GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     if (p.type[a] != kWall) return;
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
     real sw = 0, spw = 0;
     Vec<D, real> srw = Vec<D, real>::zero(), sufw = Vec<D, real>::zero(), susw = Vec<D, real>::zero();
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s,
+    for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s, L,
                        [&](index_t b, const Vec<D, real>& r, real r2) {
                          if (p.type[b] == kWall) return;
                          const real w = W.W(sqrt(r2));
@@ -36,6 +37,13 @@ struct GranularWallsA {
                            susw += p.vel_s[b] * w;
                          }
                        });
+    sw = lane_sum(L, sw);
+    sufw = lane_sum(L, sufw);
+    if (TwoPhase) {
+      spw = lane_sum(L, spw);
+      srw = lane_sum(L, srw);
+      susw = lane_sum(L, susw);
+    }
     const Vec<D, real> uw = p.vel[a];
     if (sw > real(0)) {
       const real inv = real(1) / sw;
@@ -69,14 +77,14 @@ struct GranularWallsB {
   const index_t* cell_start;
   const index_t* cell_end;
   GranularModel<D> m;
-  GRANSPH_HD void operator()(index_t a) const {
+  GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     if (p.type[a] != kWall) return;
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
     real sw = 0, sp = 0;
     Vec<D, real> srw = Vec<D, real>::zero();
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s,
+    for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s, L,
                        [&](index_t b, const Vec<D, real>& r, real r2) {
                          if (p.type[b] == kWall) return;
                          const real phi = g.phi_s[b];
@@ -92,6 +100,9 @@ struct GranularWallsB {
                            srw += r * (p.rho[b] * w0);
                          }
                        });
+    sw = lane_sum(L, sw);
+    sp = lane_sum(L, sp);
+    if (!TwoPhase) srw = lane_sum(L, srw);
     real ps = 0;
     if (sw > real(0)) ps = TwoPhase ? sp / sw : (sp + dot(m.gravity, srw)) / sw;
     if (ps < real(0)) ps = 0;

@@ -1,5 +1,10 @@
 #include "gransph/solver/problem.hpp"
 
+#include <stdexcept>
+#include <string>
+
+#include "gransph/core/lanes.hpp"
+
 namespace gransph {
 
 void declare_engine_parameters(ParamSet& p, double default_end_time, double default_frame_interval,
@@ -10,6 +15,10 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
   p.add_real("time.cfl", 0.25, "-", "acoustic CFL number: dt <= cfl h / (c0 + |u|max)", 1e-6, 2.0);
   p.add_real("time.cfl_force", 0.25, "-", "force limit: dt <= cfl_force sqrt(h / |a|max)", 1e-6, 2.0);
   p.add_real("time.cfl_viscous", 0.125, "-", "viscous limit: dt <= cfl_viscous h^2 / nu", 1e-6, 2.0);
+  p.add_int("time.fixed_dt_check_interval", 16, "-",
+            "with time.fixed_dt: steps between evaluations of the adaptive limit, which is then only reported "
+            "(dt_adaptive in the series); 1 = every step",
+            1);
   p.add_real("time.dt_min", 1e-12, "s", "the run stops with an error if the adaptive dt falls below this", 0.0);
   p.add_real("sph.h_factor", default_h_factor, "-", "smoothing length h = h_factor * particle spacing (support 2h)", 0.5, 4.0);
   p.add_string("sph.kernel", "wendland", "smoothing kernel", {"wendland", "cubic"});
@@ -19,6 +28,14 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
             "neighbour cells per kernel support (plus skin): 1 visits 3^D cells, 2 visits 5^D half-size cells "
             "(fewer distance checks, more cell lookups; see docs/performance.md)",
             1, 2);
+  p.add_int("gpu.lanes", 1, "-",
+            "GPU threads per particle in the neighbour loops (1, 2, 4 ... 32: a team shares the loop; ignored on the "
+            "CPU; see docs/performance.md)",
+            1, 32);
+  p.add_int("gpu.wall_lanes", 8, "-",
+            "GPU threads per wall particle in the wall passes (1, 2, 4 ... 32; ignored on the CPU)", 1, 32);
+  p.add_bool("gpu.wall_list", true,
+             "run the wall passes over a list of the wall particles (false: over all particles, the reference)");
   p.add_string("sph.rebuild", "skin",
                "when to rebuild the neighbour lists: skin (displacement check) or always (every step)", {"skin", "always"});
   p.add_string("wall.model", "adami", "wall treatment: adami (dummy particles, Adami et al. 2012) or dynamic",
@@ -49,6 +66,14 @@ Numerics numerics_from(const ParamSet& p) {
   n.cell_skin = p.real("sph.cell_skin");
   n.rebuild_every_step = p.string("sph.rebuild") == "always";
   n.cells_per_support = static_cast<int>(p.integer("sph.cells_per_support"));
+  n.fixed_dt_check_interval = static_cast<int>(p.integer("time.fixed_dt_check_interval"));
+  n.lanes = static_cast<int>(p.integer("gpu.lanes"));
+  n.wall_lanes = static_cast<int>(p.integer("gpu.wall_lanes"));
+  n.wall_list = p.boolean("gpu.wall_list");
+  for (const char* k : {"gpu.lanes", "gpu.wall_lanes"})
+    if (!valid_lane_count(static_cast<int>(p.integer(k))))
+      throw std::invalid_argument(std::string(k) + " = " + std::to_string(p.integer(k)) +
+                                  ": threads per particle must be a power of two (1, 2, 4, 8, 16 or 32)");
   return n;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gransph/neighbours/neighbour_search.hpp"
+#include "gransph/solver/wall_list.hpp"
 
 using namespace gransph;
 
@@ -221,4 +222,35 @@ TEST(NeighbourSearch, SortIsDeterministic) {
   gather(a.permutation(), did.data(), pa.data(), n);
   gather(b.permutation(), did.data(), pb.data(), n);
   EXPECT_EQ(pa.download(), pb.download());
+}
+
+namespace {
+// A functor, not a lambda: nvcc refuses extended device lambdas inside a TEST body.
+struct CopyIndices {
+  const index_t* src;
+  index_t* dst;
+  GRANSPH_HD void operator()(index_t i) const { dst[i] = src[i]; }
+};
+}  // namespace
+
+// The wall list (solver/wall_list.hpp): the indices of the wall particles in the current order, increasing; a count
+// other than the configured one is a logic error (walls are never created or destroyed).
+TEST(WallList, IndicesOfTheWallsInOrder) {
+  const std::uint8_t f = static_cast<std::uint8_t>(ParticleType::fluid), w = static_cast<std::uint8_t>(ParticleType::wall);
+  DeviceBuffer<std::uint8_t> type;
+  type.upload(std::vector<std::uint8_t>{f, w, w, f, f, w, f});
+  WallList walls;
+  walls.configure(3);
+  walls.update(type.data(), 7);
+  ASSERT_EQ(walls.size(), 3u);
+  DeviceBuffer<index_t> copy(3);
+  parallel_for("copy_wall_list", 3, CopyIndices{walls.data(), copy.data()});
+  EXPECT_EQ(copy.download(), (std::vector<index_t>{1, 2, 5}));
+  WallList wrong;
+  wrong.configure(2);
+  EXPECT_THROW(wrong.update(type.data(), 7), std::logic_error);
+  WallList none;  // no walls: nothing allocated, nothing launched
+  none.configure(0);
+  none.update(type.data(), 7);
+  EXPECT_EQ(none.size(), 0u);
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "hydrostatic_scene.hpp"
+#include "gransph/solver/problem.hpp"
 
 using namespace gransph;
 using namespace gransph::problems;
@@ -47,4 +48,60 @@ TEST(Hydrostatic, Tank2DDynamicBoundaryParticles) {
   c.particles_deep = 30;
   c.wall_model = WallModel::dynamic;
   settle_and_check<2>(c, 1.5);
+}
+
+// With a fixed dt the adaptive limit is only reported, so evaluating it every 16 steps instead of every step
+// (time.fixed_dt_check_interval) leaves the state bit-identical, and the reported estimate is that of the last check
+// step.
+TEST(Hydrostatic, FixedDtCheckIntervalLeavesTheStateUnchanged) {
+  HydrostaticConfig c;
+  c.particles_deep = 12;
+  auto s = build_hydrostatic<2>(c);
+  Numerics every, sparse;
+  every.fixed_dt = sparse.fixed_dt = 1e-4;
+  every.fixed_dt_check_interval = 1;
+  sparse.fixed_dt_check_interval = 16;
+  FluidSolver<FluidFeatures<2>> a(s.particles, s.domain, s.model, every), b(s.particles, s.domain, s.model, sparse);
+  double dt_adaptive_at_check = 0;
+  for (int k = 0; k < 40; ++k) {
+    a.step();
+    b.step();
+    if (k == 32) dt_adaptive_at_check = a.dt_adaptive();  // step index 32 is b's last check step
+  }
+  const auto sa = a.snapshot(), sb = b.snapshot();
+  ASSERT_EQ(sa.size(), sb.size());
+  for (std::size_t i = 0; i < sa.size(); ++i) {
+    for (int d = 0; d < 2; ++d) {
+      ASSERT_EQ(sa.pos[i][d], sb.pos[i][d]) << "particle " << i;
+      ASSERT_EQ(sa.vel[i][d], sb.vel[i][d]) << "particle " << i;
+    }
+    ASSERT_EQ(sa.rho[i], sb.rho[i]) << "particle " << i;
+  }
+  EXPECT_EQ(b.dt(), 1e-4);
+  EXPECT_EQ(b.dt_limit(), DtLimit::fixed);
+  EXPECT_GT(dt_adaptive_at_check, 0.0);
+  EXPECT_EQ(b.dt_adaptive(), dt_adaptive_at_check);
+  std::printf("fixed dt 1e-4: dt_adaptive %.6g (reported from step 32 with interval 16, %.6g every step)\n",
+              b.dt_adaptive(), a.dt_adaptive());
+}
+
+// Threads per particle must be a power of two: numerics_from refuses anything else and names the parameter.
+TEST(Hydrostatic, LaneCountsMustBePowersOfTwo) {
+  ParamSet p;
+  declare_engine_parameters(p, 1.0, 0.1, 1.3);
+  EXPECT_EQ(numerics_from(p).lanes, 1);
+  EXPECT_EQ(numerics_from(p).wall_lanes, 8);
+  p.set_int("gpu.lanes", 4);
+  EXPECT_EQ(numerics_from(p).lanes, 4);
+  for (const char* key : {"gpu.lanes", "gpu.wall_lanes"}) {
+    ParamSet q;
+    declare_engine_parameters(q, 1.0, 0.1, 1.3);
+    q.set_int(key, 6);
+    try {
+      numerics_from(q);
+      ADD_FAILURE() << key << " = 6 accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
 }

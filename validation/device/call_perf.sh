@@ -153,6 +153,9 @@ AGREE=(
   "hydrostatic2d|hydrostatic|0.0125|10000|--scene.particles_deep 40 --time.fixed_dt 1e-4 --time.end 10"
   "hydrostatic3d|hydrostatic|0.0125|3000|--scene.dim 3 --scene.depth 0.2 --scene.width 0.1 --scene.particles_deep 16 --time.fixed_dt 1e-4 --time.end 10"
   "poiseuille|poiseuille|2.5e-5|6000|--scene.particles_across 40 --time.fixed_dt 1.5e-4 --time.end 10"
+  # Teams of lanes (gpu.lanes; the CPU ignores it): the GPU's team sums against the CPU's one-thread sums.
+  "static_bed_L4|static_bed|2.5e-3|10000|--time.fixed_dt 2e-5 --time.end 10 --gpu.lanes 4"
+  "dam_break_L4|dam_break|0.02|4000|--scene.dp 0.02 --time.fixed_dt 1e-4 --time.end 10 --gpu.lanes 4"
 )
 agree_one() {  # backend build-dir spec
   local be=$1 dir=$2 name bin steps args
@@ -248,6 +251,7 @@ TOL = {
     "static_bed":    {"pos": 1e-2, "velocity": None, "pressure": 1e-2, "solid_pressure": 1e-2, "solid_fraction": 1e-3},
     "dry_collapse":  {"pos": 2.0, "velocity": 0.3, "solid_fraction": 0.05, "solid_pressure": 0.5},  # grains only
 }
+TOL["static_bed_L4"], TOL["dam_break_L4"] = TOL["static_bed"], TOL["dam_break"]
 sys.path.insert(0, "validation/backend_agreement")
 sys.path.insert(0, "tools")
 results, lines = {}, []

@@ -30,24 +30,29 @@ log "build rc $? ($(grep -c ' error' res/build.log) error lines)"
 grep -E " error" res/build.log | head -5 | tee -a "$OUT/summary.txt"
 
 common="--output.checkpoint_interval 5 --output.progress_interval 100000"
+RUNS="${RUNS:-static deposit}"   # which long runs; RESUME=1 continues them from their checkpoints (runs/ carried back)
+res=()
+[ "${RESUME:-0}" = 1 ] && res=(--resume)
 SB="$B/problems/static_bed/gransph_static_bed"
 CC="$B/problems/column_collapse/gransph_column_collapse"
+if [[ " $RUNS " == *" static "* ]]; then
 log "long run 1: static bed, $STEPS steps (<= $STATIC_SHARE s)"
 timeout -s INT -k 30 "$STATIC_SHARE" "$SB" --scene.dp 0.0025 --scene.columns 12 --time.max_steps "$STEPS" \
-  --time.end 1e9 --output.frame_interval 2 $common -o runs/long-static-gpu > res/long-static.log 2>&1
+  --time.end 1e9 --output.frame_interval 2 $common -o runs/long-static-gpu "${res[@]}" > res/long-static.log 2>&1
 log "static bed rc $?: $(grep -E '^(done|signal|error)' res/long-static.log | tr '\n' ' ' | cut -c1-300)"
+fi
 
 left=$((BUDGET - $(now) - 90))   # keep 90 s for the tests, the analysis and the packing
 log "long run 2: loose collapse 4 mm, $STEPS steps (<= $left s)"
-[ "$left" -gt 30 ] && timeout -s INT -k 30 "$left" "$CC" --scene.configuration loose --scene.dp 0.004 --time.max_steps "$STEPS" \
-  --time.end 1e9 --output.frame_interval 5 --output.probe_interval 0.01 $common -o runs/long-deposit-gpu \
+[[ " $RUNS " == *" deposit "* ]] && [ "$left" -gt 30 ] && timeout -s INT -k 30 "$left" "$CC" --scene.configuration loose --scene.dp 0.004 --time.max_steps "$STEPS" \
+  --time.end 1e9 --output.frame_interval 5 --output.probe_interval 0.01 $common -o runs/long-deposit-gpu "${res[@]}" \
   > res/long-deposit.log 2>&1
 log "deposit rc $?: $(grep -E '^(done|signal|error)' res/long-deposit.log | tr '\n' ' ' | cut -c1-300)"
 
 for t in $TESTS; do
   exe=$(find $B/tests -name "$t" -type f | head -1)
   [ -x "$exe" ] || { log "$t: not built"; continue; }
-  timeout 60 "$exe" --gtest_brief=1 > "res/$t.log" 2>&1
+  timeout 150 "$exe" --gtest_brief=1 > "res/$t.log" 2>&1
   log "$t (GPU) rc $?: $(grep -E 'PASSED|FAILED' res/$t.log | tr '\n' ' ' | cut -c1-200)"
   grep -E "shear wave|explicit:|implicit:|static bed" "res/$t.log" | head -4 | tee -a "$OUT/summary.txt"
 done
@@ -58,10 +63,15 @@ for r in long-static-gpu long-deposit-gpu; do
   log "analysis $r rc $?"
   tail -25 "res/$r-analysis.txt" | tee -a "$OUT/summary.txt"
 done
-# Everything but the frames (the last kept) comes back in one tarball.
+# Everything but the frames (the last kept) comes back in one tarball; the frames stay on the machine, so a later
+# call on the warm machine can continue with RESUME=1.
+: > res/tar-list.txt
 for r in long-static-gpu long-deposit-gpu; do
+  [ -d runs/$r ] || continue
   last=$(ls runs/$r/frames_*.h5 2>/dev/null | tail -1)
-  find runs/$r -name 'frames_*' ! -name "$(basename "${last:-none}")" ! -name "$(basename "${last%.h5}").vtp" -delete 2>/dev/null
+  find runs/$r -type f ! -name 'frames_*' >> res/tar-list.txt
+  [ -n "$last" ] && echo "$last" >> res/tar-list.txt
 done
-tar czf "$OUT/runs.tar.gz" runs/long-static-gpu runs/long-deposit-gpu res 2>/dev/null
+find res -type f >> res/tar-list.txt
+tar czf "$OUT/runs.tar.gz" -T res/tar-list.txt 2>/dev/null
 log "done in $(now) s"

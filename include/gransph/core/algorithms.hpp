@@ -4,6 +4,7 @@
 
 #include <cstddef>
 
+#include <thrust/copy.h>
 #include <thrust/execution_policy.h>
 #include <thrust/functional.h>
 #include <thrust/reduce.h>
@@ -61,6 +62,16 @@ void sort_by_key(K* keys, V* values, index_t n) {
 template <class T>
 void iota(T* v, index_t n) {
   thrust::sequence(exec_policy(), v, v + n);
+}
+
+/// Writes the indices i in [0, n) for which pred(i) holds to out, in increasing order; returns how many (a host read:
+/// call it outside the step, e.g. after a neighbour rebuild).
+template <class Pred>
+index_t copy_indices_if(index_t n, const Pred& pred, index_t* out) {
+  profile::Scope prof("copy_indices_if");
+  index_t* end = thrust::copy_if(exec_policy(), thrust::counting_iterator<index_t>(0),
+                                 thrust::counting_iterator<index_t>(n), out, pred);
+  return static_cast<index_t>(end - out);
 }
 
 /// op-reduction over i in [0, n) of f(i), starting from init; T may be a struct (e.g. several maxima at once, one

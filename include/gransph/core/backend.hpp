@@ -9,6 +9,7 @@
 #include <string>
 
 #include "gransph/core/config.hpp"
+#include "gransph/core/lanes.hpp"
 #include "gransph/core/profiler.hpp"
 
 #if defined(GRANSPH_BACKEND_CUDA)
@@ -41,6 +42,20 @@ static __global__ void for_each_index_kernel(index_t n, F f) {
   const index_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) f(i);
 }
+// Team launch: thread t works on particle t / L as lane t % L (teams never straddle a warp: L divides 32 and the
+// block size). A team is wholly in or out of range, so its lanes reach the shuffles together.
+template <class F>
+static __global__ void for_each_index_lanes_kernel(index_t n, int L, F f) {
+  const unsigned long long t = static_cast<unsigned long long>(blockIdx.x) * blockDim.x + threadIdx.x;
+  const unsigned long long i = t / static_cast<unsigned>(L);
+  if (i >= n) return;
+  Lanes lanes;
+  lanes.lane = static_cast<int>(t % static_cast<unsigned>(L));
+  lanes.size = L;
+  const unsigned base = (threadIdx.x & 31u) & ~static_cast<unsigned>(L - 1);
+  lanes.mask = L == 32 ? 0xffffffffu : (((1u << L) - 1u) << base);
+  f(static_cast<index_t>(i), lanes);
+}
 /// When set (GRANSPH_SYNC_LAUNCHES=1 in the environment), every launch is followed by a synchronisation so an
 /// asynchronous fault is reported against the kernel that caused it.
 bool sync_after_launch();
@@ -66,6 +81,31 @@ void parallel_for(const char* name, index_t n, const F& f) {
   const long long nn = static_cast<long long>(n);
 #pragma omp parallel for schedule(static)
   for (long long i = 0; i < nn; ++i) f(static_cast<index_t>(i));
+#endif
+}
+
+/// Runs f(i, lanes) for i in [0, n) with a team of `lanes` threads per i (see lanes.hpp): every lane of the team
+/// calls f with the same i. On the CPU backend `lanes` is ignored (one lane).
+template <class F>
+void parallel_for_lanes(const char* name, index_t n, int lanes, const F& f) {
+  if (n == 0) return;
+#if defined(GRANSPH_BACKEND_CUDA)
+  profile::Scope prof(name);
+  if (!valid_lane_count(lanes))
+    throw BackendError(std::string("kernel '") + name + "': " + std::to_string(lanes) +
+                       " lanes per particle; a team must be a power of two from 1 to 32");
+  constexpr int block = 128;
+  const unsigned long long threads = static_cast<unsigned long long>(n) * static_cast<unsigned>(lanes);
+  const unsigned grid = static_cast<unsigned>((threads + block - 1) / block);
+  detail::for_each_index_lanes_kernel<<<grid, block>>>(n, lanes, f);
+  cudaError_t err = cudaGetLastError();
+  if (err == cudaSuccess && detail::sync_after_launch()) err = cudaDeviceSynchronize();
+  if (err != cudaSuccess)
+    throw BackendError(std::string("CUDA kernel '") + name + "' failed: " + cudaGetErrorName(err) + " (" +
+                       cudaGetErrorString(err) + ")");
+#else
+  (void)lanes;
+  parallel_for(name, n, [&f](index_t i) { f(i, Lanes{}); });
 #endif
 }
 

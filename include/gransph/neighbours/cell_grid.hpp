@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
+#include "gransph/core/lanes.hpp"
 #include "gransph/core/vec.hpp"
 
 namespace gransph {
@@ -74,11 +76,12 @@ struct CellGrid {
 constexpr index_t kEmptyCell = 0xffffffffu;
 
 namespace detail {
-/// The neighbour loop over the (2R + 1)^D cells around the cell coordinate ca.
-template <int R, int D, class T, class Fn>
+/// The neighbour loop over the (2R + 1)^D cells around the cell coordinate ca; inside each cell it visits the
+/// particles first, first + stride, ... (a team's lane; 0 and 1 for the whole cell).
+template <int R, int D, class T, class Fn, class First, class Stride>
 GRANSPH_INLINE void for_each_neighbour_within(const CellGrid<D, T>& g, const index_t* cell_start,
                                               const index_t* cell_end, const Vec<D, T>* pos, const Vec<D, T>& xa,
-                                              const int* ca, T support2, Fn& fn) {
+                                              const int* ca, T support2, Fn& fn, First first, Stride stride) {
   constexpr int W = 2 * R + 1;
   constexpr int ncomb = (D == 2) ? W * W : W * W * W;
   for (int k = 0; k < ncomb; ++k) {
@@ -100,7 +103,7 @@ GRANSPH_INLINE void for_each_neighbour_within(const CellGrid<D, T>& g, const ind
     const index_t s = cell_start[cell];
     if (s == kEmptyCell) continue;
     const index_t e = cell_end[cell];
-    for (index_t b = s; b < e; ++b) {
+    for (index_t b = s + static_cast<index_t>(first); b < e; b += static_cast<index_t>(stride)) {
       const Vec<D, T> r = g.displacement(xa, pos[b]);
       const T r2 = norm2(r);
       if (r2 < support2) fn(b, r, r2);
@@ -116,8 +119,24 @@ GRANSPH_INLINE void for_each_neighbour(const CellGrid<D, T>& g, const index_t* c
                                        const Vec<D, T>* pos, const Vec<D, T>& xa, T support2, Fn&& fn) {
   int ca[D];
   for (int a = 0; a < D; ++a) ca[a] = g.coord(xa[a], a);
-  if (g.reach == 2) detail::for_each_neighbour_within<2>(g, cell_start, cell_end, pos, xa, ca, support2, fn);
-  else detail::for_each_neighbour_within<1>(g, cell_start, cell_end, pos, xa, ca, support2, fn);
+  constexpr std::integral_constant<int, 0> first{};
+  constexpr std::integral_constant<int, 1> stride{};
+  if (g.reach == 2) detail::for_each_neighbour_within<2>(g, cell_start, cell_end, pos, xa, ca, support2, fn, first, stride);
+  else detail::for_each_neighbour_within<1>(g, cell_start, cell_end, pos, xa, ca, support2, fn, first, stride);
+}
+
+/// The same loop shared by a team (lanes.hpp): each lane visits its share of every cell's particles, so fn sees
+/// each neighbour once per team; the caller sums its partial results with lane_sum. One lane: the loop above.
+template <int D, class T, class Fn>
+GRANSPH_INLINE void for_each_neighbour(const CellGrid<D, T>& g, const index_t* cell_start, const index_t* cell_end,
+                                       const Vec<D, T>* pos, const Vec<D, T>& xa, T support2, const Lanes& lanes,
+                                       Fn&& fn) {
+  int ca[D];
+  for (int a = 0; a < D; ++a) ca[a] = g.coord(xa[a], a);
+  if (g.reach == 2)
+    detail::for_each_neighbour_within<2>(g, cell_start, cell_end, pos, xa, ca, support2, fn, lanes.lane, lanes.size);
+  else
+    detail::for_each_neighbour_within<1>(g, cell_start, cell_end, pos, xa, ca, support2, fn, lanes.lane, lanes.size);
 }
 
 }  // namespace gransph

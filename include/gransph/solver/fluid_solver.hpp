@@ -16,6 +16,7 @@
 #include "gransph/core/algorithms.hpp"
 #include "gransph/core/maxima.hpp"
 #include "gransph/neighbours/neighbour_search.hpp"
+#include "gransph/solver/wall_list.hpp"
 #include "gransph/solver/features.hpp"
 #include "gransph/solver/fluid_model.hpp"
 #include "gransph/solver/particles.hpp"
@@ -46,6 +47,19 @@ struct Numerics {
   double cell_skin = 0.1;      ///< cells are (1 + skin) 2h; the lists are rebuilt when a particle moved h skin
   bool rebuild_every_step = false;  ///< true: rebuild the cell lists before every step (no skin check)
   int cells_per_support = 1;        ///< 1: cells of (1 + skin) 2h, 3^D visited; 2: half that, 5^D visited
+  int lanes = 1;       ///< GPU threads per particle in the neighbour loops of the mixture/fluid passes (lanes.hpp)
+  int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes (run over the wall list)
+  bool wall_list = true;  ///< false: the wall passes run over all particles and skip the non-walls (the reference)
+  /// With a fixed dt, steps between evaluations of the adaptive limit (only reported then: one reduction and one
+  /// host round trip saved on the others).
+  int fixed_dt_check_interval = 16;
+
+  /// True when step `step` (0-based) can skip the adaptive-limit reduction: fixed dt, not a check step, and an
+  /// estimate exists (after a restart the first step computes one).
+  bool skip_dt_reduction(std::uint64_t step, double dt_adaptive) const {
+    return fixed_dt > 0 && fixed_dt_check_interval > 1 && dt_adaptive > 0 &&
+           step % static_cast<std::uint64_t>(fixed_dt_check_interval) != 0;
+  }
 };
 
 
@@ -156,13 +170,22 @@ class FluidSolver {
     store_.upload(particles);
     nb_.configure(grid_, model_.h, num_.cell_skin, num_.rebuild_every_step);
     n_ = store_.size();
+    index_t walls = 0;
+    for (auto t : particles.type) walls += t == static_cast<std::uint8_t>(ParticleType::wall) ? 1 : 0;
+    walls_.configure(walls);
+    walls_.update(store_.view().type, n_);
   }
 
   /// Advances the state by one time step.
   void step() {
     if (nb_.due()) rebuild_neighbours();
     compute_rates();
-    choose_dt();
+    if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {
+      dt_ = num_.fixed_dt;
+      limit_ = DtLimit::fixed;
+    } else {
+      choose_dt();
+    }
     const bool dyn = model_.wall_model == WallModel::dynamic;
     auto v = store_.view();
     {
@@ -187,7 +210,8 @@ class FluidSolver {
   std::uint64_t steps() const { return steps_; }
   double dt() const { return dt_; }
   DtLimit dt_limit() const { return limit_; }
-  /// The adaptive dt computed at the last step (equal to dt() unless a fixed dt is set).
+  /// The adaptive dt computed at the last step (equal to dt() unless a fixed dt is set; then it is the estimate of
+  /// the last check step, Numerics::fixed_dt_check_interval).
   double dt_adaptive() const { return dt_adaptive_; }
   index_t size() const { return n_; }
   const FluidModel<D>& model() const { return model_; }
@@ -207,6 +231,7 @@ class FluidSolver {
   /// Restores the neighbour lists of a checkpoint (call after set_clock) so the resumed run is bit-identical.
   void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref) {
     nb_.restore(store_, ref);
+    walls_.update(store_.view().type, n_);
     if (nb_.due()) return;
     const auto m = end_of_step_maxima();
     nb_.update(m.v[1], m.v[2], dt_);
@@ -376,23 +401,24 @@ class FluidSolver {
   void rebuild_neighbours() {
     profile::Scope prof("stage:neighbours");
     nb_.rebuild(store_);
+    walls_.update(store_.view().type, n_);
   }
   void update_pressure() {
     auto v = store_.view();
     parallel_for("eos_pressure", n_,
                  kernels::EosPressure<D>{v, model_.eos, model_.wall_model == WallModel::dynamic});
     if (model_.wall_model == WallModel::adami) {
-      parallel_for("adami_wall_state", n_,
-                   kernels::AdamiWallState<D>{v, grid_, nb_.cell_start(), nb_.cell_end(),
-                                              SmoothingKernel<D, real>(model_.kernel, model_.h), model_.eos,
-                                              model_.gravity});
+      for_walls(walls_, num_, n_, "adami_wall_state",
+                kernels::AdamiWallState<D>{v, grid_, nb_.cell_start(), nb_.cell_end(),
+                                           SmoothingKernel<D, real>(model_.kernel, model_.h), model_.eos,
+                                           model_.gravity});
     }
   }
   void compute_rates() {
     profile::Scope prof("stage:rates");
     update_pressure();
-    parallel_for("fluid_rates", n_,
-                 kernels::FluidRates<D>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_});
+    parallel_for_lanes("fluid_rates", n_, num_.lanes,
+                       kernels::FluidRates<D>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_});
   }
   void choose_dt() {
     profile::Scope prof("stage:dt");
@@ -444,6 +470,7 @@ class FluidSolver {
   CellGrid<D, real> grid_{};
   ParticleStore<Feat> store_;
   NeighbourMaintenance<D> nb_;
+  WallList walls_;
   index_t n_ = 0;
   double time_ = 0, dt_ = 0, dt_adaptive_ = 0;
   std::uint64_t steps_ = 0;

@@ -19,6 +19,7 @@
 #include "gransph/neighbours/neighbour_search.hpp"
 #include "gransph/solver/fluid_solver.hpp"
 #include "gransph/solver/granular_model.hpp"
+#include "gransph/solver/wall_list.hpp"
 
 namespace gransph {
 
@@ -64,6 +65,10 @@ class GranularSolver {
     store_.upload(p);
     nb_.configure(grid_, m_.h, num_.cell_skin, num_.rebuild_every_step);
     n_ = store_.size();
+    index_t walls = 0;
+    for (auto t : p.type) walls += t == static_cast<std::uint8_t>(ParticleType::wall) ? 1 : 0;
+    walls_.configure(walls);
+    walls_.update(store_.view().type, n_);
     // Derived fields; the fluid and relative-motion ones only in two-phase scenes.
     for (auto* b : {&phi_s_, &p_s_, &eta_s_, &gammadot_, &sound2_, &nu_dt_}) {
       b->resize(n_);
@@ -92,7 +97,12 @@ class GranularSolver {
   void step() {
     if (nb_.due()) rebuild_neighbours();
     evaluate();
-    choose_dt();
+    if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps
+      dt_ = num_.fixed_dt;
+      limit_ = DtLimit::fixed;
+    } else {
+      choose_dt();
+    }
     stage(real(0.5 * dt_), 0);
     evaluate();
     stage(real(dt_), 1);
@@ -201,6 +211,7 @@ class GranularSolver {
   /// Restores the neighbour lists of a checkpoint (call after set_clock) so the resumed run is bit-identical.
   void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref) {
     nb_.restore(store_, ref);
+    walls_.update(store_.view().type, n_);
     if (nb_.due()) return;
     const auto m = end_of_step_maxima();
     nb_.update(m.v[1], m.v[2], dt_);
@@ -477,6 +488,7 @@ class GranularSolver {
   void rebuild_neighbours() {
     profile::Scope prof("stage:neighbours");
     nb_.rebuild(store_);
+    walls_.update(store_.view().type, n_);
     // Derived fields are recomputed by evaluate(); the solid-velocity ghosts too.
   }
   void evaluate() {
@@ -490,12 +502,13 @@ class GranularSolver {
     } else {
       parallel_for("dry_state", n_, DryState{p, g, m_.rho_s});
     }
-    parallel_for("granular_walls_a", n_, kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_});
-    parallel_for("granular_strain", n_,
-                 kernels::GranularStrain<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{p, g, grid_, cs, ce, m_});
+    const int L = num_.lanes;
+    for_walls(walls_, num_, n_, "granular_walls_a", kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_});
+    parallel_for_lanes("granular_strain", n_, L,
+                       kernels::GranularStrain<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{p, g, grid_, cs, ce, m_});
     if constexpr (!kTwoPhase) parallel_for("dry_pressure", n_, DryPressure{p, g});
-    parallel_for("granular_walls_b", n_, kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_});
-    parallel_for("granular_rates", n_, kernels::GranularRates<D, kTwoPhase>{p, g, grid_, cs, ce, m_, alpha_av_});
+    for_walls(walls_, num_, n_, "granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_});
+    parallel_for_lanes("granular_rates", n_, L, kernels::GranularRates<D, kTwoPhase>{p, g, grid_, cs, ce, m_, alpha_av_});
   }
 
  public:
@@ -580,6 +593,7 @@ class GranularSolver {
   CellGrid<D, real> grid_{};
   ParticleStore<Feat> store_;
   NeighbourMaintenance<D> nb_;
+  WallList walls_;
   index_t n_ = 0;
   DeviceBuffer<real> phi_s_, rho_f_, p_s_, eta_f_, eta_s_, gammadot_, sound2_, nu_dt_, dsolid_;
   DeviceBuffer<Vec<D, real>> acc_s_, vel_s_ghost_;

@@ -1,0 +1,70 @@
+/// @file wall_list.hpp
+/// @brief The indices of the wall particles in the current (sorted) particle order.
+///
+/// The wall passes (Adami extrapolation of pressure and ghost velocities) concern a few per cent of the particles.
+/// Launched over all particles, the warps that hold one wall among fluid particles run the whole neighbour loop for
+/// it; launched over this list, each wall gets a team of lanes of its own (lanes.hpp). The list is rebuilt whenever
+/// the particles are reordered (a neighbour rebuild or a restore), which is the only time wall indices change.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "gransph/core/algorithms.hpp"
+#include "gransph/solver/particles.hpp"
+
+namespace gransph {
+
+class WallList {
+ public:
+  /// Predicate of copy_indices_if: particle i is a wall.
+  struct IsWall {
+    const std::uint8_t* type;
+    GRANSPH_HD bool operator()(index_t i) const { return type[i] == static_cast<std::uint8_t>(ParticleType::wall); }
+  };
+
+  /// Sizes the list for `walls` wall particles (their number never changes).
+  void configure(index_t walls) {
+    expected_ = walls;
+    list_.resize(walls);
+    count_ = 0;
+  }
+  /// Recomputes the list from the particle types of the current order.
+  void update(const std::uint8_t* type, index_t n) {
+    if (expected_ == 0) return;
+    count_ = copy_indices_if(n, IsWall{type}, list_.data());
+    if (count_ != expected_)
+      throw std::logic_error("wall list: " + std::to_string(count_) + " wall particles, expected " +
+                             std::to_string(expected_));
+  }
+  const index_t* data() const { return list_.data(); }
+  index_t size() const { return count_; }
+
+ private:
+  DeviceBuffer<index_t> list_;
+  index_t expected_ = 0, count_ = 0;
+};
+
+/// Runs f(list[k], lanes) for k in [0, count) with a team of `lanes` threads per entry (CPU: one lane).
+template <class F>
+struct OnIndexList {
+  const index_t* list;
+  F f;
+  GRANSPH_HD void operator()(index_t k, const Lanes& L) const { f(list[k], L); }
+};
+template <class F>
+void parallel_for_list(const char* name, const index_t* list, index_t count, int lanes, const F& f) {
+  parallel_for_lanes(name, count, lanes, OnIndexList<F>{list, f});
+}
+
+
+/// Runs a wall pass f(a, lanes) (which must skip non-wall particles itself) over the wall list with
+/// numerics.wall_lanes lanes each, or, with numerics.wall_list off, over all n particles with one lane (the
+/// reference for benchmarks).
+template <class Num, class F>
+void for_walls(const WallList& walls, const Num& numerics, index_t n, const char* name, const F& f) {
+  if (numerics.wall_list) parallel_for_list(name, walls.data(), walls.size(), numerics.wall_lanes, f);
+  else parallel_for_lanes(name, n, 1, f);
+}
+
+}  // namespace gransph
