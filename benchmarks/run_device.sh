@@ -201,27 +201,28 @@ for set in $SETS; do
     lanes)
       # Fast path, step 3 (docs/performance.md): the wall passes over a wall list with a team of lanes per wall, a
       # team of lanes per particle in the mixture/fluid passes, and step 4, the fixed-dt check interval. Each line
-      # changes one thing from the line before; "ref" is the pre-session-5 code path.
+      # changes one thing from the line before; "ref" is the pre-session-5 code path. Every option is explicit (the
+      # defaults chosen from these measurements, gpu.lanes 0 and gpu.wall_list auto, would change the lines).
       log "fast path steps 3-4: wall list, lanes per particle, fixed-dt check interval (two-phase collapse, SPHERIC)"
       cc="scene.dp=$(pick 0.001 0.004) time.fixed_dt=1e-5"
-      ref="gpu.wall_list=false gpu.wall_lanes=1 gpu.lanes=1 time.fixed_dt_check_interval=1"
+      ref="gpu.wall_list=off gpu.wall_lanes=1 gpu.lanes=1 time.fixed_dt_check_interval=1"
       # shellcheck disable=SC2086
       {
         W=50 R=5 EST=4 bench lanes:ref column_collapse 400 $cc $ref
-        W=50 R=5 EST=4 bench lanes:list column_collapse 400 $cc gpu.wall_list=true gpu.wall_lanes=1 gpu.lanes=1 time.fixed_dt_check_interval=1
-        W=50 R=5 EST=4 bench lanes:list+wl8 column_collapse 400 $cc gpu.wall_lanes=8 gpu.lanes=1 time.fixed_dt_check_interval=1
-        W=50 R=5 EST=4 bench lanes:+ci16 column_collapse 400 $cc gpu.wall_lanes=8 gpu.lanes=1 time.fixed_dt_check_interval=16
-        for L in 2 4 8; do W=50 R=5 EST=4 bench lanes:L$L column_collapse 400 $cc gpu.wall_lanes=8 gpu.lanes=$L; done
-        W=50 R=5 EST=4 bench lanes:wl32 column_collapse 400 $cc gpu.wall_lanes=32 gpu.lanes=1
-        W=50 R=5 EST=4 bench lanes:cps2 column_collapse 400 $cc sph.cells_per_support=2
+        W=50 R=5 EST=4 bench lanes:list column_collapse 400 $cc gpu.wall_list=on gpu.wall_lanes=1 gpu.lanes=1 time.fixed_dt_check_interval=1
+        W=50 R=5 EST=4 bench lanes:list+wl8 column_collapse 400 $cc gpu.wall_list=on gpu.wall_lanes=8 gpu.lanes=1 time.fixed_dt_check_interval=1
+        W=50 R=5 EST=4 bench lanes:+ci16 column_collapse 400 $cc gpu.wall_list=on gpu.wall_lanes=8 gpu.lanes=1 time.fixed_dt_check_interval=16
+        for L in 2 4 8; do W=50 R=5 EST=4 bench lanes:L$L column_collapse 400 $cc gpu.wall_list=on gpu.wall_lanes=8 gpu.lanes=$L; done
+        W=50 R=5 EST=4 bench lanes:wl32 column_collapse 400 $cc gpu.wall_list=on gpu.wall_lanes=32 gpu.lanes=1
+        W=50 R=5 EST=4 bench lanes:cps2 column_collapse 400 $cc gpu.wall_list=on gpu.lanes=1 sph.cells_per_support=2
         # the paper's spacing, 2 mm (~27 k particles): the small-problem case lanes are meant for
         W=50 R=5 EST=4 bench lanes:ref column_collapse 400 "scene.dp=$(pick 0.002 0.006)" time.fixed_dt=1e-5 $ref
-        for L in 1 2 4 8; do W=50 R=5 EST=4 bench lanes:L$L column_collapse 400 "scene.dp=$(pick 0.002 0.006)" time.fixed_dt=1e-5 gpu.lanes=$L; done
+        for L in 1 2 4 8; do W=50 R=5 EST=4 bench lanes:L$L column_collapse 400 "scene.dp=$(pick 0.002 0.006)" time.fixed_dt=1e-5 gpu.wall_list=on gpu.lanes=$L; done
         # single phase 3D at 1.4 M (the GPU is full here: lanes change the memory access, not the occupancy)
         sp="scene.dp=$(pick 0.0094 0.04)"
-        W=30 R=3 EST=10 bench lanes:ref spheric_dam_break 50 $sp gpu.wall_list=false gpu.wall_lanes=1 gpu.lanes=1
-        for L in 1 2 4 8; do W=30 R=3 EST=10 bench lanes:L$L spheric_dam_break 50 $sp gpu.lanes=$L; done
-        W=30 R=3 EST=10 bench lanes:cps2 spheric_dam_break 50 $sp sph.cells_per_support=2
+        W=30 R=3 EST=10 bench lanes:ref spheric_dam_break 50 $sp gpu.wall_list=off gpu.wall_lanes=1 gpu.lanes=1
+        for L in 1 2 4 8; do W=30 R=3 EST=10 bench lanes:L$L spheric_dam_break 50 $sp gpu.wall_list=on gpu.lanes=$L; done
+        W=30 R=3 EST=10 bench lanes:cps2 spheric_dam_break 50 $sp gpu.wall_list=on gpu.lanes=1 sph.cells_per_support=2
       }
       ;;
     scaling3d_tp)

@@ -28,14 +28,17 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
             "neighbour cells per kernel support (plus skin): 1 visits 3^D cells, 2 visits 5^D half-size cells "
             "(fewer distance checks, more cell lookups; see docs/performance.md)",
             1, 2);
-  p.add_int("gpu.lanes", 1, "-",
-            "GPU threads per particle in the neighbour loops (1, 2, 4 ... 32: a team shares the loop; ignored on the "
-            "CPU; see docs/performance.md)",
-            1, 32);
+  p.add_int("gpu.lanes", 0, "-",
+            "GPU threads per particle in the neighbour loops (1, 2, 4 ... 32: a team shares the loop; 0 = by size: 4 "
+            "below 65 536 particles, 2 below 2 097 152, else 1; ignored on the CPU; see docs/performance.md)",
+            0, 32);
   p.add_int("gpu.wall_lanes", 8, "-",
-            "GPU threads per wall particle in the wall passes (1, 2, 4 ... 32; ignored on the CPU)", 1, 32);
-  p.add_bool("gpu.wall_list", true,
-             "run the wall passes over a list of the wall particles (false: over all particles, the reference)");
+            "GPU threads per wall particle in the wall passes over the wall list (1, 2, 4 ... 32; ignored on the CPU)",
+            1, 32);
+  p.add_string("gpu.wall_list", "auto",
+               "run the wall passes over a list of the wall particles: on, off (over all particles, the reference) or "
+               "auto (on when walls are at most a quarter of the particles)",
+               {"auto", "on", "off"});
   p.add_string("sph.rebuild", "skin",
                "when to rebuild the neighbour lists: skin (displacement check) or always (every step)", {"skin", "always"});
   p.add_string("wall.model", "adami", "wall treatment: adami (dummy particles, Adami et al. 2012) or dynamic",
@@ -69,11 +72,13 @@ Numerics numerics_from(const ParamSet& p) {
   n.fixed_dt_check_interval = static_cast<int>(p.integer("time.fixed_dt_check_interval"));
   n.lanes = static_cast<int>(p.integer("gpu.lanes"));
   n.wall_lanes = static_cast<int>(p.integer("gpu.wall_lanes"));
-  n.wall_list = p.boolean("gpu.wall_list");
+  const std::string wl = p.string("gpu.wall_list");
+  n.wall_list = wl == "auto" ? -1 : (wl == "on" ? 1 : 0);
   for (const char* k : {"gpu.lanes", "gpu.wall_lanes"})
-    if (!valid_lane_count(static_cast<int>(p.integer(k))))
+    if (!(std::string(k) == "gpu.lanes" && p.integer(k) == 0) && !valid_lane_count(static_cast<int>(p.integer(k))))
       throw std::invalid_argument(std::string(k) + " = " + std::to_string(p.integer(k)) +
-                                  ": threads per particle must be a power of two (1, 2, 4, 8, 16 or 32)");
+                                  ": threads per particle must be a power of two (1, 2, 4, 8, 16 or 32)" +
+                                  (std::string(k) == "gpu.lanes" ? std::string(", or 0 for the size-based default") : std::string()));
   return n;
 }
 

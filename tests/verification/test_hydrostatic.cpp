@@ -89,8 +89,27 @@ TEST(Hydrostatic, FixedDtCheckIntervalLeavesTheStateUnchanged) {
 TEST(Hydrostatic, LaneCountsMustBePowersOfTwo) {
   ParamSet p;
   declare_engine_parameters(p, 1.0, 0.1, 1.3);
-  EXPECT_EQ(numerics_from(p).lanes, 1);
+  EXPECT_EQ(numerics_from(p).lanes, 0);  // auto: resolved by the solver from the particle count
   EXPECT_EQ(numerics_from(p).wall_lanes, 8);
+  EXPECT_EQ(numerics_from(p).wall_list, -1);
+  // The measured defaults (docs/performance.md, fast path steps 3-4).
+  EXPECT_EQ(auto_lanes(27840), 4);
+  EXPECT_EQ(auto_lanes(108090), 2);
+  EXPECT_EQ(auto_lanes(1379293), 2);
+  EXPECT_EQ(auto_lanes(6744090), 1);
+  EXPECT_TRUE(auto_wall_list(108090, 3000));
+  EXPECT_FALSE(auto_wall_list(1379293, 560000));
+  Numerics n;
+  resolve_teams(n, 27840, 1000);
+  EXPECT_EQ(n.lanes, 4);
+  EXPECT_EQ(n.wall_list, 1);
+  n.lanes = 1;
+  n.wall_list = 0;
+  resolve_teams(n, 27840, 1000);  // explicit choices are kept
+  EXPECT_EQ(n.lanes, 1);
+  EXPECT_EQ(n.wall_list, 0);
+  p.set_string("gpu.wall_list", "off");
+  EXPECT_EQ(numerics_from(p).wall_list, 0);
   p.set_int("gpu.lanes", 4);
   EXPECT_EQ(numerics_from(p).lanes, 4);
   for (const char* key : {"gpu.lanes", "gpu.wall_lanes"}) {

@@ -47,9 +47,9 @@ struct Numerics {
   double cell_skin = 0.1;      ///< cells are (1 + skin) 2h; the lists are rebuilt when a particle moved h skin
   bool rebuild_every_step = false;  ///< true: rebuild the cell lists before every step (no skin check)
   int cells_per_support = 1;        ///< 1: cells of (1 + skin) 2h, 3^D visited; 2: half that, 5^D visited
-  int lanes = 1;       ///< GPU threads per particle in the neighbour loops of the mixture/fluid passes (lanes.hpp)
-  int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes (run over the wall list)
-  bool wall_list = true;  ///< false: the wall passes run over all particles and skip the non-walls (the reference)
+  int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n)
+  int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
+  int wall_list = -1;  ///< 1: wall passes over the wall list; 0: over all particles (the reference); -1: auto
   /// With a fixed dt, steps between evaluations of the adaptive limit (only reported then: one reduction and one
   /// host round trip saved on the others).
   int fixed_dt_check_interval = 16;
@@ -174,6 +174,7 @@ class FluidSolver {
     for (auto t : particles.type) walls += t == static_cast<std::uint8_t>(ParticleType::wall) ? 1 : 0;
     walls_.configure(walls);
     walls_.update(store_.view().type, n_);
+    resolve_teams(num_, n_, walls);
   }
 
   /// Advances the state by one time step.

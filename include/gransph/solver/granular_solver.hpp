@@ -69,6 +69,7 @@ class GranularSolver {
     for (auto t : p.type) walls += t == static_cast<std::uint8_t>(ParticleType::wall) ? 1 : 0;
     walls_.configure(walls);
     walls_.update(store_.view().type, n_);
+    resolve_teams(num_, n_, walls);
     // Derived fields; the fluid and relative-motion ones only in two-phase scenes.
     for (auto* b : {&phi_s_, &p_s_, &eta_s_, &gammadot_, &sound2_, &nu_dt_}) {
       b->resize(n_);

@@ -58,12 +58,26 @@ void parallel_for_list(const char* name, const index_t* list, index_t count, int
 }
 
 
+/// Measured defaults (docs/performance.md, "Fast path, steps 3 and 4", H100): lanes per particle of the mixture and
+/// fluid passes for n particles (4 at 27.8 k, 2 at 108 k and at 1.38 M were the fastest; 1 beyond the measured sizes).
+inline int auto_lanes(index_t n) { return n < 65536u ? 4 : (n < 2097152u ? 2 : 1); }
+/// Whether the wall passes run over the wall list: it paid where walls are a few per cent of the particles (the 2D
+/// collapse) and cost 3.6 % where they are 40 % (SPHERIC's tank shell).
+inline bool auto_wall_list(index_t n, index_t walls) { return 4ull * walls <= n; }
+/// Replaces the "auto" choices of the GPU teams (Numerics::lanes 0, Numerics::wall_list -1) by the measured
+/// defaults for n particles of which `walls` are walls.
+template <class Num>
+void resolve_teams(Num& num, index_t n, index_t walls) {
+  if (num.lanes <= 0) num.lanes = auto_lanes(n);
+  if (num.wall_list < 0) num.wall_list = auto_wall_list(n, walls) ? 1 : 0;
+}
+
 /// Runs a wall pass f(a, lanes) (which must skip non-wall particles itself) over the wall list with
 /// numerics.wall_lanes lanes each, or, with numerics.wall_list off, over all n particles with one lane (the
 /// reference for benchmarks).
 template <class Num, class F>
 void for_walls(const WallList& walls, const Num& numerics, index_t n, const char* name, const F& f) {
-  if (numerics.wall_list) parallel_for_list(name, walls.data(), walls.size(), numerics.wall_lanes, f);
+  if (numerics.wall_list > 0) parallel_for_list(name, walls.data(), walls.size(), numerics.wall_lanes, f);
   else parallel_for_lanes(name, n, 1, f);
 }
 
