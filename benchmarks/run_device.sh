@@ -103,6 +103,20 @@ table_run() {
 }
 STATIC_BED="scene.dp=1e-3 scene.bed_height=0.05 scene.water_depth=0.11 rheology.nu_max=0.028 time.fixed_dt=1e-5"
 HYDRO64="scene.dim=3 scene.depth=0.4 scene.width=0.2 scene.particles_deep=64"   # 110 188 particles
+# Two-phase 3D: the static bed periodic in x and y (dp 1 mm, bed 5 cm under 11 cm of water, fixed dt 1e-5 s),
+# n x n columns of 113 particles: 1.0e5 (30), 1.0e6 (94), 1.0e7 (298), 2.0e7 (421). Part of scaling3d, and a set of
+# its own (scaling3d_tp).
+scaling3d_two_phase() {
+  log "3D scaling, two phase: static bed (periodic in x and y), 1.0e5 to 2.0e7 particles"
+  # shellcheck disable=SC2086
+  SIZE_PARAM=scene.columns table_run scaling3d static_bed scene.dim=3 $STATIC_BED <<< "$(pick "
+    30   100 20 3 0 5
+    94    50 10 3 0 8
+    298   10  3 3 1 25
+    421    8  3 3 1 40" "
+    10    20  5 2 0 3
+    12    20  5 2 0 3")"
+}
 for set in $SETS; do
   case $set in
     collapse)
@@ -186,17 +200,7 @@ for set in $SETS; do
         264    8  3 3 1 20" "
         8    100 20 3 0 3
         12   100 20 3 0 3")"
-      # Two-phase 3D: the static bed periodic in x and y (dp 1 mm, bed 5 cm under 11 cm of water, fixed dt 1e-5 s),
-      # n x n columns of 113 particles: 1.0e5 (30), 1.0e6 (94), 1.0e7 (298), 2.0e7 (421).
-      log "3D scaling, two phase: static bed (periodic in x and y), 1.0e5 to 2.0e7 particles"
-      # shellcheck disable=SC2086
-      SIZE_PARAM=scene.columns table_run scaling3d static_bed scene.dim=3 $STATIC_BED <<< "$(pick "
-        30   100 20 3 0 5
-        94    50 10 3 0 8
-        298   10  3 3 1 25
-        421    8  3 3 1 40" "
-        10    20  5 2 0 3
-        12    20  5 2 0 3")"
+      scaling3d_two_phase
       ;;
     lanes)
       # Fast path, step 3 (docs/performance.md): the wall passes over a wall list with a team of lanes per wall, a
@@ -226,15 +230,7 @@ for set in $SETS; do
       }
       ;;
     scaling3d_tp)
-      log "3D scaling, two phase: static bed (periodic in x and y), 1.0e5 to 2.0e7 particles"
-      # shellcheck disable=SC2086
-      SIZE_PARAM=scene.columns table_run scaling3d static_bed scene.dim=3 $STATIC_BED <<< "$(pick "
-        30   100 20 3 0 5
-        94    50 10 3 0 8
-        298   10  3 3 1 25
-        421    8  3 3 1 40" "
-        10    20  5 2 0 3
-        12    20  5 2 0 3")"
+      scaling3d_two_phase
       ;;
     double)
       if [ -z "${BUILD_DOUBLE:-}" ] || ! "$BUILD_DOUBLE/benchmarks/gransph_bench" --list > /dev/null 2>&1; then

@@ -59,6 +59,14 @@ static __global__ void for_each_index_lanes_kernel(index_t n, int L, F f) {
 /// When set (GRANSPH_SYNC_LAUNCHES=1 in the environment), every launch is followed by a synchronisation so an
 /// asynchronous fault is reported against the kernel that caused it.
 bool sync_after_launch();
+/// Throws BackendError naming the kernel if its launch (or, with GRANSPH_SYNC_LAUNCHES, its run) failed.
+inline void check_launch(const char* name) {
+  cudaError_t err = cudaGetLastError();
+  if (err == cudaSuccess && sync_after_launch()) err = cudaDeviceSynchronize();
+  if (err != cudaSuccess)
+    throw BackendError(std::string("CUDA kernel '") + name + "' failed: " + cudaGetErrorName(err) + " (" +
+                       cudaGetErrorString(err) + ")");
+}
 }  // namespace detail
 #endif
 
@@ -71,11 +79,7 @@ void parallel_for(const char* name, index_t n, const F& f) {
   constexpr int block = 128;
   const unsigned grid = (n + block - 1) / block;
   detail::for_each_index_kernel<<<grid, block>>>(n, f);
-  cudaError_t err = cudaGetLastError();
-  if (err == cudaSuccess && detail::sync_after_launch()) err = cudaDeviceSynchronize();
-  if (err != cudaSuccess)
-    throw BackendError(std::string("CUDA kernel '") + name + "' failed: " + cudaGetErrorName(err) + " (" +
-                       cudaGetErrorString(err) + ")");
+  detail::check_launch(name);
 #else
   (void)name;
   const long long nn = static_cast<long long>(n);
@@ -98,11 +102,7 @@ void parallel_for_lanes(const char* name, index_t n, int lanes, const F& f) {
   const unsigned long long threads = static_cast<unsigned long long>(n) * static_cast<unsigned>(lanes);
   const unsigned grid = static_cast<unsigned>((threads + block - 1) / block);
   detail::for_each_index_lanes_kernel<<<grid, block>>>(n, lanes, f);
-  cudaError_t err = cudaGetLastError();
-  if (err == cudaSuccess && detail::sync_after_launch()) err = cudaDeviceSynchronize();
-  if (err != cudaSuccess)
-    throw BackendError(std::string("CUDA kernel '") + name + "' failed: " + cudaGetErrorName(err) + " (" +
-                       cudaGetErrorString(err) + ")");
+  detail::check_launch(name);
 #else
   (void)lanes;
   parallel_for(name, n, [&f](index_t i) { f(i, Lanes{}); });
