@@ -28,6 +28,9 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
             "neighbour cells per kernel support (plus skin): 1 visits 3^D cells, 2 visits 5^D half-size cells "
             "(fewer distance checks, more cell lookups; see docs/performance.md)",
             1, 2);
+  p.add_bool("sph.row_ranges", false,
+             "neighbour loops take each row of 2R + 1 cells as one particle range (same pairs, same order, fewer "
+             "inner loops; off until measured on the GPU, see docs/performance.md)");
   p.add_int("gpu.lanes", 0, "-",
             "GPU threads per particle in the neighbour loops (1, 2, 4 ... 32: a team shares the loop; 0 = by size: 4 "
             "below 65 536 particles, 2 below 2 097 152, else 1; ignored on the CPU; see docs/performance.md)",
@@ -69,6 +72,7 @@ Numerics numerics_from(const ParamSet& p) {
   n.cell_skin = p.real("sph.cell_skin");
   n.rebuild_every_step = p.string("sph.rebuild") == "always";
   n.cells_per_support = static_cast<int>(p.integer("sph.cells_per_support"));
+  n.row_ranges = p.boolean("sph.row_ranges");
   n.fixed_dt_check_interval = static_cast<int>(p.integer("time.fixed_dt_check_interval"));
   n.lanes = static_cast<int>(p.integer("gpu.lanes"));
   n.wall_lanes = static_cast<int>(p.integer("gpu.wall_lanes"));

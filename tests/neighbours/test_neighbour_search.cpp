@@ -20,6 +20,7 @@ struct Case {
   unsigned periodic;
   real support;
   int reach;  ///< cells per support (sph.cells_per_support)
+  bool rows = false;  ///< row ranges (sph.row_ranges)
 };
 
 template <int D>
@@ -72,7 +73,7 @@ Case<D> make_case(unsigned seed, unsigned periodic, int n_random, int reach = 1)
 template <int D>
 void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0) {
   const index_t n = static_cast<index_t>(c.pos.size());
-  const auto grid = make_cell_grid<D, real>(c.lo, c.hi, c.periodic, real(c.support * (1 + skin)), c.reach);
+  const auto grid = make_cell_grid<D, real>(c.lo, c.hi, c.periodic, real(c.support * (1 + skin)), c.reach, c.rows);
   std::vector<std::uint8_t> type(n);
   std::vector<index_t> id(n);
   for (index_t i = 0; i < n; ++i) {
@@ -137,6 +138,19 @@ void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0) {
   const auto lh = lists.download();
   const auto ch = counts.download();
   const auto sid_h = sid.download();
+  if (c.rows) {  // row ranges visit the same neighbours in the same order as the per-cell loop (the same sums)
+    auto cells = grid;
+    cells.row_ranges = 0;
+    parallel_for("test_collect_cells", n, [=] GRANSPH_HD(index_t a) {
+      index_t k = 0;
+      for_each_neighbour(cells, cs, ce, P, P[a], s2, [&](index_t b, const Vec<D, real>&, real) {
+        L[static_cast<std::size_t>(a) * max_nb + k++] = S[b];
+      });
+      C[a] = k;
+    });
+    EXPECT_EQ(lists.download(), lh) << "row ranges visit the neighbours in another order than the per-cell loop";
+    EXPECT_EQ(counts.download(), ch);
+  }
 
   // The sort must be by (cell, type, id): check the keys are strictly increasing.
   std::vector<Vec<D, real>> sp = spos.download();
@@ -187,6 +201,20 @@ TEST(NeighbourSearch, HalfCellsBruteForce3DPeriodicXZ) { check_against_brute_for
 TEST(NeighbourSearch, HalfCellsSkinKeepsStaleLists3DPeriodicAll) {
   check_against_brute_force(make_case<3>(24, 7u, 1500, 2), 0.1, 4);
 }
+// Row ranges (sph.row_ranges): the same pairs as brute force and the same order as the per-cell loop.
+template <int D>
+Case<D> with_rows(Case<D> c) {
+  c.rows = true;
+  return c;
+}
+TEST(NeighbourSearch, RowRanges2DOpen) { check_against_brute_force(with_rows(make_case<2>(31, 0u, 800))); }
+TEST(NeighbourSearch, RowRanges2DPeriodicXY) { check_against_brute_force(with_rows(make_case<2>(32, 3u, 800))); }
+TEST(NeighbourSearch, RowRanges3DPeriodicX) { check_against_brute_force(with_rows(make_case<3>(33, 1u, 1500))); }
+TEST(NeighbourSearch, RowRanges3DPeriodicYZHalfCells) {
+  check_against_brute_force(with_rows(make_case<3>(34, 6u, 1500, 2)));
+}
+TEST(NeighbourSearch, RowRangesSkin2DPeriodicX) { check_against_brute_force(with_rows(make_case<2>(35, 1u, 800)), 0.2, 5); }
+
 TEST(NeighbourSearch, HalfCellsNeedFivePeriodicCellsAndReachOneOrTwo) {
   Vec<2, real> lo{{0, 0}}, hi{{real(0.24), 1}};  // 4 cells of 0.06 >= 0.05: too few for reach 2
   EXPECT_THROW((make_cell_grid<2, real>(lo, hi, 1u, real(0.1), 2)), std::invalid_argument);

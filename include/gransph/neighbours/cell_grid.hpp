@@ -23,6 +23,7 @@ struct CellGrid {
   int n[D];             ///< number of cells along each axis
   unsigned periodic;    ///< bit a set when axis a is periodic
   int reach;            ///< cells to visit on each side (1 or 2)
+  int row_ranges = 0;   ///< 1: visit each row of 2 reach + 1 cells along x as one particle range (sph.row_ranges)
 
   GRANSPH_INLINE bool is_periodic(int a) const { return (periodic >> a) & 1u; }
   GRANSPH_INLINE index_t cell_count() const {
@@ -110,6 +111,85 @@ GRANSPH_INLINE void for_each_neighbour_within(const CellGrid<D, T>& g, const ind
     }
   }
 }
+/// The same visit with the 2R + 1 cells of each row along x taken as one range of particles: the cells of a row are
+/// consecutive in the linear index, hence in the sorted order, so the range from the first particle of the row's
+/// first non-empty cell to the end of its last one holds exactly the row's particles, in the order of the per-cell
+/// loop (the same sums). One inner loop per row (3^(D-1) instead of 3^D): fewer restarts of the dependent chain of
+/// table and position loads, and a team's lanes share a longer range. A row that wraps around a periodic x axis is
+/// two runs, in the same order as above.
+template <int R, int D, class T, class Fn, class First, class Stride>
+GRANSPH_INLINE void for_each_neighbour_rows(const CellGrid<D, T>& g, const index_t* cell_start,
+                                            const index_t* cell_end, const Vec<D, T>* pos, const Vec<D, T>& xa,
+                                            const int* ca, T support2, Fn& fn, First first, Stride stride) {
+  constexpr int W = 2 * R + 1;
+  constexpr int nrows = (D == 2) ? W : W * W;
+  // The x cells of a row as one or (wrapping around a periodic axis) two runs of consecutive cells, in the order
+  // of the per-cell loop; one call site of fn, so that it is inlined once.
+  const int n0 = g.n[0];
+  int run0[2], run1[2], nruns = 1;
+  run0[0] = ca[0] - R;
+  run1[0] = ca[0] + R;
+  if (!g.is_periodic(0)) {
+    if (run0[0] < 0) run0[0] = 0;
+    if (run1[0] > n0 - 1) run1[0] = n0 - 1;
+  } else if (run0[0] < 0) {
+    nruns = 2;
+    run0[1] = 0;
+    run1[1] = run1[0];
+    run0[0] += n0;
+    run1[0] = n0 - 1;
+  } else if (run1[0] >= n0) {
+    nruns = 2;
+    run0[1] = 0;
+    run1[1] = run1[0] - n0;
+    run1[0] = n0 - 1;
+  }
+  for (int k = 0; k < nrows; ++k) {
+    int c[D];
+    bool inside = true;
+    for (int a = 1; a < D; ++a) {
+      c[a] = ca[a] + ((a == 1 ? k % W : k / W) - R);
+      if (c[a] < 0 || c[a] >= g.n[a]) {
+        if (g.is_periodic(a)) c[a] = (c[a] + g.n[a]) % g.n[a];
+        else inside = false;
+      }
+    }
+    if (!inside) continue;
+    for (int run = 0; run < nruns; ++run) {
+      c[0] = run0[run];
+      const index_t c0 = g.linear(c);
+      index_t s = kEmptyCell, e = 0;
+      for (int x = 0; x <= run1[run] - run0[run]; ++x) {
+        const index_t st = cell_start[c0 + static_cast<index_t>(x)];
+        if (st == kEmptyCell) continue;
+        if (s == kEmptyCell) s = st;
+        e = cell_end[c0 + static_cast<index_t>(x)];
+      }
+      if (s == kEmptyCell) continue;
+      for (index_t b = s + static_cast<index_t>(first); b < e; b += static_cast<index_t>(stride)) {
+        const Vec<D, T> r = g.displacement(xa, pos[b]);
+        const T r2 = norm2(r);
+        if (r2 < support2) fn(b, r, r2);
+      }
+    }
+  }
+}
+
+/// Dispatches on the grid's reach and row_ranges.
+template <int D, class T, class Fn, class First, class Stride>
+GRANSPH_INLINE void for_each_neighbour_dispatch(const CellGrid<D, T>& g, const index_t* cell_start,
+                                                const index_t* cell_end, const Vec<D, T>* pos, const Vec<D, T>& xa,
+                                                T support2, Fn& fn, First first, Stride stride) {
+  int ca[D];
+  for (int a = 0; a < D; ++a) ca[a] = g.coord(xa[a], a);
+  if (g.row_ranges) {
+    if (g.reach == 2) for_each_neighbour_rows<2>(g, cell_start, cell_end, pos, xa, ca, support2, fn, first, stride);
+    else for_each_neighbour_rows<1>(g, cell_start, cell_end, pos, xa, ca, support2, fn, first, stride);
+  } else {
+    if (g.reach == 2) for_each_neighbour_within<2>(g, cell_start, cell_end, pos, xa, ca, support2, fn, first, stride);
+    else for_each_neighbour_within<1>(g, cell_start, cell_end, pos, xa, ca, support2, fn, first, stride);
+  }
+}
 }  // namespace detail
 
 /// Calls fn(b, r_ab, r2) for every particle b with |r_a - r_b|^2 < support^2 (including b == a, with r2 = 0),
@@ -117,12 +197,9 @@ GRANSPH_INLINE void for_each_neighbour_within(const CellGrid<D, T>& g, const ind
 template <int D, class T, class Fn>
 GRANSPH_INLINE void for_each_neighbour(const CellGrid<D, T>& g, const index_t* cell_start, const index_t* cell_end,
                                        const Vec<D, T>* pos, const Vec<D, T>& xa, T support2, Fn&& fn) {
-  int ca[D];
-  for (int a = 0; a < D; ++a) ca[a] = g.coord(xa[a], a);
   constexpr std::integral_constant<int, 0> first{};
   constexpr std::integral_constant<int, 1> stride{};
-  if (g.reach == 2) detail::for_each_neighbour_within<2>(g, cell_start, cell_end, pos, xa, ca, support2, fn, first, stride);
-  else detail::for_each_neighbour_within<1>(g, cell_start, cell_end, pos, xa, ca, support2, fn, first, stride);
+  detail::for_each_neighbour_dispatch(g, cell_start, cell_end, pos, xa, support2, fn, first, stride);
 }
 
 /// The same loop shared by a team (lanes.hpp): each lane visits its share of every cell's particles, so fn sees
@@ -131,12 +208,7 @@ template <int D, class T, class Fn>
 GRANSPH_INLINE void for_each_neighbour(const CellGrid<D, T>& g, const index_t* cell_start, const index_t* cell_end,
                                        const Vec<D, T>* pos, const Vec<D, T>& xa, T support2, const Lanes& lanes,
                                        Fn&& fn) {
-  int ca[D];
-  for (int a = 0; a < D; ++a) ca[a] = g.coord(xa[a], a);
-  if (g.reach == 2)
-    detail::for_each_neighbour_within<2>(g, cell_start, cell_end, pos, xa, ca, support2, fn, lanes.lane, lanes.size);
-  else
-    detail::for_each_neighbour_within<1>(g, cell_start, cell_end, pos, xa, ca, support2, fn, lanes.lane, lanes.size);
+  detail::for_each_neighbour_dispatch(g, cell_start, cell_end, pos, xa, support2, fn, lanes.lane, lanes.size);
 }
 
 }  // namespace gransph

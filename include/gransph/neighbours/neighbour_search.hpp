@@ -11,13 +11,14 @@
 
 namespace gransph {
 
-/// Builds a grid over [lo, hi] in which `reach` cells (1 or 2) span at least `span` (the support plus skin).
+/// Builds a grid over [lo, hi] in which `reach` cells (1 or 2) span at least `span` (the support plus skin);
+/// `row_ranges` makes the neighbour loops take each row of cells as one particle range (cell_grid.hpp).
 /// Non-periodic axes get `reach` extra cells on each side so that particles slightly outside are still binned;
 /// periodic axes are divided exactly into n >= 2 reach + 1 cells of their period (fewer would make a cell its own
 /// neighbour twice).
 template <int D, class T>
 CellGrid<D, T> make_cell_grid(const Vec<D, T>& lo, const Vec<D, T>& hi, unsigned periodic_mask, T span,
-                              int reach = 1) {
+                              int reach = 1, bool row_ranges = false) {
   if (!(span > T(0))) throw std::invalid_argument("make_cell_grid: the cell size must be positive");
   if (reach != 1 && reach != 2)
     throw std::invalid_argument("make_cell_grid: cells per support must be 1 or 2 (sph.cells_per_support), not " +
@@ -26,6 +27,7 @@ CellGrid<D, T> make_cell_grid(const Vec<D, T>& lo, const Vec<D, T>& hi, unsigned
   CellGrid<D, T> g{};
   g.periodic = periodic_mask;
   g.reach = reach;
+  g.row_ranges = row_ranges ? 1 : 0;
   for (int a = 0; a < D; ++a) {
     const T L = hi[a] - lo[a];
     if (!(L > T(0))) throw std::invalid_argument("make_cell_grid: empty domain along axis " + std::to_string(a));

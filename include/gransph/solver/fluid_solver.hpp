@@ -47,6 +47,7 @@ struct Numerics {
   double cell_skin = 0.1;      ///< cells are (1 + skin) 2h; the lists are rebuilt when a particle moved h skin
   bool rebuild_every_step = false;  ///< true: rebuild the cell lists before every step (no skin check)
   int cells_per_support = 1;        ///< 1: cells of (1 + skin) 2h, 3^D visited; 2: half that, 5^D visited
+  bool row_ranges = false;          ///< neighbour loops take each row of cells as one particle range
   int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n)
   int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
   int wall_list = -1;  ///< 1: wall passes over the wall list; 0: over all particles (the reference); -1: auto
@@ -166,7 +167,8 @@ class FluidSolver {
     if (particles.size() >= (1u << 29)) throw std::invalid_argument("more than 2^29 particles");
     model_.eta2 = real(0.01) * model_.h * model_.h;
     const real cell = real(2) * model_.h * real(1.0 + num_.cell_skin);
-    grid_ = make_cell_grid<D, real>(domain.lo, domain.hi, domain.periodic, cell, num_.cells_per_support);
+    grid_ = make_cell_grid<D, real>(domain.lo, domain.hi, domain.periodic, cell, num_.cells_per_support,
+                                    num_.row_ranges);
     store_.upload(particles);
     nb_.configure(grid_, model_.h, num_.cell_skin, num_.rebuild_every_step);
     n_ = store_.size();
