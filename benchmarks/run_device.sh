@@ -219,14 +219,22 @@ for set in $SETS; do
         for L in 2 4 8; do W=50 R=5 EST=4 bench lanes:L$L column_collapse 400 $cc gpu.wall_list=on gpu.wall_lanes=8 gpu.lanes=$L; done
         W=50 R=5 EST=4 bench lanes:wl32 column_collapse 400 $cc gpu.wall_list=on gpu.wall_lanes=32 gpu.lanes=1
         W=50 R=5 EST=4 bench lanes:cps2 column_collapse 400 $cc gpu.wall_list=on gpu.lanes=1 sph.cells_per_support=2
+        # step 5 (sph.row_ranges): the defaults (gpu.lanes 0 = 2 lanes here) without and with row ranges
+        W=50 R=5 EST=4 bench lanes:default column_collapse 400 $cc
+        W=50 R=5 EST=4 bench lanes:rows column_collapse 400 $cc sph.row_ranges=true
         # the paper's spacing, 2 mm (~27 k particles): the small-problem case lanes are meant for
         W=50 R=5 EST=4 bench lanes:ref column_collapse 400 "scene.dp=$(pick 0.002 0.006)" time.fixed_dt=1e-5 $ref
         for L in 1 2 4 8; do W=50 R=5 EST=4 bench lanes:L$L column_collapse 400 "scene.dp=$(pick 0.002 0.006)" time.fixed_dt=1e-5 gpu.wall_list=on gpu.lanes=$L; done
+        W=50 R=5 EST=4 bench lanes:rows column_collapse 400 "scene.dp=$(pick 0.002 0.006)" time.fixed_dt=1e-5 sph.row_ranges=true
         # single phase 3D at 1.4 M (the GPU is full here: lanes change the memory access, not the occupancy)
         sp="scene.dp=$(pick 0.0094 0.04)"
         W=30 R=3 EST=10 bench lanes:ref spheric_dam_break 50 $sp gpu.wall_list=off gpu.wall_lanes=1 gpu.lanes=1
         for L in 1 2 4 8; do W=30 R=3 EST=10 bench lanes:L$L spheric_dam_break 50 $sp gpu.wall_list=on gpu.lanes=$L; done
         W=30 R=3 EST=10 bench lanes:cps2 spheric_dam_break 50 $sp gpu.wall_list=on gpu.lanes=1 sph.cells_per_support=2
+        W=30 R=3 EST=10 bench lanes:default spheric_dam_break 50 $sp
+        W=30 R=3 EST=10 bench lanes:default+cps2 spheric_dam_break 50 $sp sph.cells_per_support=2
+        W=30 R=3 EST=10 bench lanes:rows spheric_dam_break 50 $sp sph.row_ranges=true
+        W=30 R=3 EST=10 bench lanes:rows+cps2 spheric_dam_break 50 $sp sph.row_ranges=true sph.cells_per_support=2
       }
       ;;
     scaling3d_tp)
