@@ -9,7 +9,8 @@ namespace gransph::kernels {
 
 /// Pass A (before the strain pass): no-slip ghost velocities 2 u_wall - <u> of both phases and, two-phase, the fluid
 /// pressure p_w = (sum p_f W + g . sum rho_f r_wb W) / sum W with rho_w from the inverse EOS.
-/// Both passes run over the wall particles only (the solver's wall list), each with a team of lanes (lanes.hpp).
+/// Both passes skip non-wall particles; the solver runs them over its wall list with a team of lanes per wall, or
+/// over all particles (for_walls in wall_list.hpp).
 template <int D, bool TwoPhase>
 struct GranularWallsA {
   ParticleView<D> p;

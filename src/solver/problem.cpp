@@ -78,11 +78,15 @@ Numerics numerics_from(const ParamSet& p) {
   n.wall_lanes = static_cast<int>(p.integer("gpu.wall_lanes"));
   const std::string wl = p.string("gpu.wall_list");
   n.wall_list = wl == "auto" ? -1 : (wl == "on" ? 1 : 0);
-  for (const char* k : {"gpu.lanes", "gpu.wall_lanes"})
-    if (!(std::string(k) == "gpu.lanes" && p.integer(k) == 0) && !valid_lane_count(static_cast<int>(p.integer(k))))
-      throw std::invalid_argument(std::string(k) + " = " + std::to_string(p.integer(k)) +
+  auto check_lanes = [](const char* key, int value, bool zero_is_auto) {
+    if (zero_is_auto && value == 0) return;
+    if (!valid_lane_count(value))
+      throw std::invalid_argument(std::string(key) + " = " + std::to_string(value) +
                                   ": threads per particle must be a power of two (1, 2, 4, 8, 16 or 32)" +
-                                  (std::string(k) == "gpu.lanes" ? std::string(", or 0 for the size-based default") : std::string()));
+                                  (zero_is_auto ? ", or 0 for the size-based default" : ""));
+  };
+  check_lanes("gpu.lanes", n.lanes, true);
+  check_lanes("gpu.wall_lanes", n.wall_lanes, false);
   return n;
 }
 

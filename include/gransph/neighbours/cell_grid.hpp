@@ -77,6 +77,17 @@ struct CellGrid {
 constexpr index_t kEmptyCell = 0xffffffffu;
 
 namespace detail {
+/// Calls fn for the particles first, first + stride, ... of the sorted range [s, e) that lie within the support.
+template <int D, class T, class Fn, class First, class Stride>
+GRANSPH_INLINE void visit_range(const CellGrid<D, T>& g, const Vec<D, T>* pos, const Vec<D, T>& xa, T support2,
+                                Fn& fn, index_t s, index_t e, First first, Stride stride) {
+  for (index_t b = s + static_cast<index_t>(first); b < e; b += static_cast<index_t>(stride)) {
+    const Vec<D, T> r = g.displacement(xa, pos[b]);
+    const T r2 = norm2(r);
+    if (r2 < support2) fn(b, r, r2);
+  }
+}
+
 /// The neighbour loop over the (2R + 1)^D cells around the cell coordinate ca; inside each cell it visits the
 /// particles first, first + stride, ... (a team's lane; 0 and 1 for the whole cell).
 template <int R, int D, class T, class Fn, class First, class Stride>
@@ -104,11 +115,7 @@ GRANSPH_INLINE void for_each_neighbour_within(const CellGrid<D, T>& g, const ind
     const index_t s = cell_start[cell];
     if (s == kEmptyCell) continue;
     const index_t e = cell_end[cell];
-    for (index_t b = s + static_cast<index_t>(first); b < e; b += static_cast<index_t>(stride)) {
-      const Vec<D, T> r = g.displacement(xa, pos[b]);
-      const T r2 = norm2(r);
-      if (r2 < support2) fn(b, r, r2);
-    }
+    visit_range(g, pos, xa, support2, fn, s, e, first, stride);
   }
 }
 /// The same visit with the 2R + 1 cells of each row along x taken as one range of particles: the cells of a row are
@@ -166,11 +173,7 @@ GRANSPH_INLINE void for_each_neighbour_rows(const CellGrid<D, T>& g, const index
         e = cell_end[c0 + static_cast<index_t>(x)];
       }
       if (s == kEmptyCell) continue;
-      for (index_t b = s + static_cast<index_t>(first); b < e; b += static_cast<index_t>(stride)) {
-        const Vec<D, T> r = g.displacement(xa, pos[b]);
-        const T r2 = norm2(r);
-        if (r2 < support2) fn(b, r, r2);
-      }
+      visit_range(g, pos, xa, support2, fn, s, e, first, stride);
     }
   }
 }
@@ -202,8 +205,8 @@ GRANSPH_INLINE void for_each_neighbour(const CellGrid<D, T>& g, const index_t* c
   detail::for_each_neighbour_dispatch(g, cell_start, cell_end, pos, xa, support2, fn, first, stride);
 }
 
-/// The same loop shared by a team (lanes.hpp): each lane visits its share of every cell's particles, so fn sees
-/// each neighbour once per team; the caller sums its partial results with lane_sum. One lane: the loop above.
+/// The same loop shared by a team (lanes.hpp): each lane visits its share of every cell's (or row's) particles, so
+/// fn sees each neighbour once per team; the caller sums its partial results with lane_sum. One lane: the loop above.
 template <int D, class T, class Fn>
 GRANSPH_INLINE void for_each_neighbour(const CellGrid<D, T>& g, const index_t* cell_start, const index_t* cell_end,
                                        const Vec<D, T>* pos, const Vec<D, T>& xa, T support2, const Lanes& lanes,

@@ -172,23 +172,17 @@ class FluidSolver {
     store_.upload(particles);
     nb_.configure(grid_, model_.h, num_.cell_skin, num_.rebuild_every_step);
     n_ = store_.size();
-    index_t walls = 0;
-    for (auto t : particles.type) walls += t == static_cast<std::uint8_t>(ParticleType::wall) ? 1 : 0;
-    walls_.configure(walls);
-    walls_.update(store_.view().type, n_);
+    const index_t walls = count_walls(particles.type);
     resolve_teams(num_, n_, walls);
+    walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
+    walls_.update(store_.view().type, n_);
   }
 
   /// Advances the state by one time step.
   void step() {
     if (nb_.due()) rebuild_neighbours();
     compute_rates();
-    if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {
-      dt_ = num_.fixed_dt;
-      limit_ = DtLimit::fixed;
-    } else {
-      choose_dt();
-    }
+    choose_dt();
     const bool dyn = model_.wall_model == WallModel::dynamic;
     auto v = store_.view();
     {
@@ -424,6 +418,11 @@ class FluidSolver {
                        kernels::FluidRates<D>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_});
   }
   void choose_dt() {
+    if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps
+      dt_ = num_.fixed_dt;
+      limit_ = DtLimit::fixed;
+      return;
+    }
     profile::Scope prof("stage:dt");
     const auto m = transform_reduce_index(n_, DtMaxima{store_.view()}, Maxima<2>::filled(0), MaxOf<2>());
     const double vmax = std::sqrt(m.v[0]);

@@ -66,11 +66,10 @@ class GranularSolver {
     store_.upload(p);
     nb_.configure(grid_, m_.h, num_.cell_skin, num_.rebuild_every_step);
     n_ = store_.size();
-    index_t walls = 0;
-    for (auto t : p.type) walls += t == static_cast<std::uint8_t>(ParticleType::wall) ? 1 : 0;
-    walls_.configure(walls);
-    walls_.update(store_.view().type, n_);
+    const index_t walls = count_walls(p.type);
     resolve_teams(num_, n_, walls);
+    walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
+    walls_.update(store_.view().type, n_);
     // Derived fields; the fluid and relative-motion ones only in two-phase scenes.
     for (auto* b : {&phi_s_, &p_s_, &eta_s_, &gammadot_, &sound2_, &nu_dt_}) {
       b->resize(n_);
@@ -99,12 +98,7 @@ class GranularSolver {
   void step() {
     if (nb_.due()) rebuild_neighbours();
     evaluate();
-    if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps
-      dt_ = num_.fixed_dt;
-      limit_ = DtLimit::fixed;
-    } else {
-      choose_dt();
-    }
+    choose_dt();
     stage(real(0.5 * dt_), 0);
     evaluate();
     stage(real(dt_), 1);
@@ -504,7 +498,7 @@ class GranularSolver {
     } else {
       parallel_for("dry_state", n_, DryState{p, g, m_.rho_s});
     }
-    const int L = num_.lanes;
+    const int L = num_.lanes;  // resolved from "auto" in the constructor
     for_walls(walls_, num_, n_, "granular_walls_a", kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_});
     parallel_for_lanes("granular_strain", n_, L,
                        kernels::GranularStrain<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{p, g, grid_, cs, ce, m_});
@@ -539,6 +533,11 @@ class GranularSolver {
                                                       store_.solid_volume0.data(), grid_, m_, dt, which});
   }
   void choose_dt() {
+    if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps
+      dt_ = num_.fixed_dt;
+      limit_ = DtLimit::fixed;
+      return;
+    }
     profile::Scope prof("stage:dt");
     const auto m =
         transform_reduce_index(n_, DtMaxima{store_.view(), view(), m_.rho_s, m_.implicit_fluid_viscosity}, Maxima<4>::filled(0), MaxOf<4>());

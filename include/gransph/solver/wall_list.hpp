@@ -9,6 +9,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "gransph/core/algorithms.hpp"
 #include "gransph/solver/particles.hpp"
@@ -23,27 +24,33 @@ class WallList {
     GRANSPH_HD bool operator()(index_t i) const { return type[i] == static_cast<std::uint8_t>(ParticleType::wall); }
   };
 
-  /// Sizes the list for `walls` wall particles (their number never changes).
+  /// Sizes the list for `walls` wall particles (their number never changes; 0: no list is kept).
   void configure(index_t walls) {
-    expected_ = walls;
+    walls_ = walls;
     list_.resize(walls);
-    count_ = 0;
   }
   /// Recomputes the list from the particle types of the current order.
   void update(const std::uint8_t* type, index_t n) {
-    if (expected_ == 0) return;
-    count_ = copy_indices_if(n, IsWall{type}, list_.data());
-    if (count_ != expected_)
-      throw std::logic_error("wall list: " + std::to_string(count_) + " wall particles, expected " +
-                             std::to_string(expected_));
+    if (walls_ == 0) return;
+    const index_t found = copy_indices_if(n, IsWall{type}, list_.data());
+    if (found != walls_)
+      throw std::logic_error("wall list: " + std::to_string(found) + " wall particles, expected " +
+                             std::to_string(walls_));
   }
   const index_t* data() const { return list_.data(); }
-  index_t size() const { return count_; }
+  index_t size() const { return walls_; }
 
  private:
   DeviceBuffer<index_t> list_;
-  index_t expected_ = 0, count_ = 0;
+  index_t walls_ = 0;
 };
+
+/// Number of wall particles among host-side particle types.
+inline index_t count_walls(const std::vector<std::uint8_t>& type) {
+  index_t w = 0;
+  for (auto t : type) w += t == static_cast<std::uint8_t>(ParticleType::wall) ? 1 : 0;
+  return w;
+}
 
 /// Runs f(list[k], lanes) for k in [0, count) with a team of `lanes` threads per entry (CPU: one lane).
 template <class F>
@@ -56,7 +63,6 @@ template <class F>
 void parallel_for_list(const char* name, const index_t* list, index_t count, int lanes, const F& f) {
   parallel_for_lanes(name, count, lanes, OnIndexList<F>{list, f});
 }
-
 
 /// Measured defaults (docs/performance.md, "Fast path, steps 3 and 4", H100): lanes per particle of the mixture and
 /// fluid passes for n particles (4 at 27.8 k, 2 at 108 k and at 1.38 M were the fastest; 1 beyond the measured sizes).
