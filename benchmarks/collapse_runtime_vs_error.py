@@ -9,13 +9,14 @@ collapse has no analytic solution). Writes collapse_runtime_error.csv and a figu
       --dp 0.008 0.006 0.004 0.003 --t-end 0.6 --out runtime_error   [--configuration loose] [--threads 1]
 """
 import argparse
-import csv
 import os
 import re
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+from runtime_error_plot import error_panel, pyplot, write_rows
 
 
 def read_series(path: Path):
@@ -86,32 +87,18 @@ def main() -> int:
     fields = ["build", "dp", "particles", "steps", "wall_s", "ms_per_step", "front_m", "height_m", "p_excess_peak_pa",
               "t_peak_s", "min_p_excess_pa", "front_error", "p_peak_error"]
     name = f"collapse_{a.configuration}_runtime_error"
-    with open(out / f"{name}.csv", "w", newline="") as f:
-        f.write(f"# reference: {ref['build']} at dp {ref['dp']} m; t_end {a.t_end} s; {a.threads} thread(s)\n")
-        w = csv.DictWriter(f, fieldnames=fields)
-        w.writeheader()
-        w.writerows(rows)
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib not importable: CSV only")
+    write_rows(out / f"{name}.csv", rows, fields,
+               f"reference: {ref['build']} at dp {ref['dp']} m; t_end {a.t_end} s; {a.threads} thread(s)")
+    plt = pyplot()
+    if plt is None:
         return 0
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    others = [r for r in rows if r is not ref]
     for ax, key, title in ((axes[0], "front_error", f"runout x_f at t = {a.t_end} s"),
                            (axes[1], "p_peak_error", "peak excess pore pressure at Point A")):
-        for label, _ in builds:
-            rr = [r for r in rows if r["build"] == label and not (r is ref)]
-            ax.loglog([r["wall_s"] for r in rr], [max(r[key], 1e-6) for r in rr], "o-", label=label)
-            for r in rr:
-                ax.annotate(f"{r['dp'] * 1e3:g} mm", (r["wall_s"], max(r[key], 1e-6)), textcoords="offset points",
-                            xytext=(4, 4), fontsize=8)
-        ax.set_xlabel("wall time [s]")
+        error_panel(ax, others, [label for label, _ in builds], key, lambda r: f"{r['dp'] * 1e3:g} mm", floor=1e-6)
         ax.set_ylabel(f"relative difference from {ref['build']} at {ref['dp'] * 1e3:g} mm")
         ax.set_title(title)
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend()
     fig.suptitle(f"{a.configuration} column collapse: run time against error ({a.threads} thread(s))")
     fig.tight_layout()
     fig.savefig(out / f"{name}.png", dpi=120)

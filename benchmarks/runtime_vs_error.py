@@ -7,13 +7,14 @@ binary's output, and writes a CSV and a log-log figure of error against wall tim
       --out runtime_error   [--threads 1] [--t-end 1]
 """
 import argparse
-import csv
 import os
 import re
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+from runtime_error_plot import error_panel, pyplot, write_rows
 
 
 def run_one(exe: Path, across: int, t_end: float, threads: int):
@@ -63,30 +64,15 @@ def main() -> int:
             print(f"{label:8s} {n:4d} across: {r['particles']:6d} particles, {r['steps']:7d} steps, "
                   f"{r['wall_s']:8.2f} s wall, {r['ms_per_step']:.3f} ms/step, L2 error {r['l2_error']:.3e}",
                   flush=True)
-    with open(out / "poiseuille_runtime_error.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=["build", "across", "particles", "steps", "wall_s", "ms_per_step",
-                                          "l2_error"])
-        w.writeheader()
-        w.writerows(rows)
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib not importable: CSV only")
+    write_rows(out / "poiseuille_runtime_error.csv", rows,
+               ["build", "across", "particles", "steps", "wall_s", "ms_per_step", "l2_error"])
+    plt = pyplot()
+    if plt is None:
         return 0
     fig, ax = plt.subplots(figsize=(6, 4.5))
-    for label in dict.fromkeys(r["build"] for r in rows):
-        rr = [r for r in rows if r["build"] == label]
-        ax.loglog([r["wall_s"] for r in rr], [r["l2_error"] for r in rr], "o-", label=label)
-        for r in rr:
-            ax.annotate(f"{r['across']}", (r["wall_s"], r["l2_error"]), textcoords="offset points", xytext=(4, 4),
-                        fontsize=8)
-    ax.set_xlabel("wall time [s]")
+    error_panel(ax, rows, dict.fromkeys(r["build"] for r in rows), "l2_error", lambda r: f"{r['across']}")
     ax.set_ylabel("relative L2 error of u (Poiseuille, series solution)")
     ax.set_title(f"Poiseuille flow to t = {a.t_end} s (labels: particles across)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
     fig.tight_layout()
     fig.savefig(out / "poiseuille_runtime_error.png", dpi=120)
     print(f"wrote {out / 'poiseuille_runtime_error.csv'} and .png")
