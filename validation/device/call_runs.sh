@@ -43,11 +43,13 @@ log "static bed rc $?: $(grep -E '^(done|signal|error)' res/long-static.log | tr
 fi
 
 left=$((BUDGET - $(now) - 90))   # keep 90 s for the tests, the analysis and the packing
+if [[ " $RUNS " == *" deposit "* ]] && [ "$left" -gt 30 ]; then
 log "long run 2: loose collapse 4 mm, $STEPS steps (<= $left s)"
-[[ " $RUNS " == *" deposit "* ]] && [ "$left" -gt 30 ] && timeout -s INT -k 30 "$left" "$CC" --scene.configuration loose --scene.dp 0.004 --time.max_steps "$STEPS" \
+timeout -s INT -k 30 "$left" "$CC" --scene.configuration loose --scene.dp 0.004 --time.max_steps "$STEPS" \
   --time.end 1e9 --output.frame_interval 5 --output.probe_interval 0.01 $common -o runs/long-deposit-gpu "${res[@]}" \
   > res/long-deposit.log 2>&1
 log "deposit rc $?: $(grep -E '^(done|signal|error)' res/long-deposit.log | tr '\n' ' ' | cut -c1-300)"
+fi
 
 for t in $TESTS; do
   exe=$(find $B/tests -name "$t" -type f | head -1)
@@ -58,6 +60,7 @@ for t in $TESTS; do
 done
 
 for r in long-static-gpu long-deposit-gpu; do
+  [ -d "runs/$r" ] || continue
   MPLBACKEND=Agg timeout 60 python3 validation/long_run/analyse_long_run.py "runs/$r" --out "res/$r" \
     > "res/$r-analysis.txt" 2>&1
   log "analysis $r rc $?"
