@@ -7,6 +7,8 @@ collapse has no analytic solution). Writes collapse_runtime_error.csv and a figu
 
   benchmarks/collapse_runtime_vs_error.py --build float=build --build double=build-double \\
       --dp 0.008 0.006 0.004 0.003 --t-end 0.6 --out runtime_error   [--configuration loose] [--threads 1]
+  A build may carry extra arguments after '::' (e.g. another integrator with the same binary):
+      --build midpoint=build --build "euler=build::--time.integrator symplectic_euler"
 """
 import argparse
 import os
@@ -25,11 +27,11 @@ def read_series(path: Path):
     return [dict(zip(head, map(float, ln.split(",")))) for ln in lines[1:]]
 
 
-def run_one(exe: Path, conf: str, dp: float, t_end: float, threads: int, peak_after: float):
+def run_one(exe: Path, conf: str, dp: float, t_end: float, threads: int, peak_after: float, extra=()):
     with tempfile.TemporaryDirectory() as tmp:
         argv = [str(exe), "--scene.configuration", conf, "--scene.dp", str(dp), "--time.end", str(t_end),
                 "--output.frame_interval", "0", "--output.checkpoint_interval", "0", "--output.probe_interval", "0.002",
-                "--output.progress_interval", "1e9", "-o", tmp]
+                "--output.progress_interval", "1e9", "-o", tmp, *extra]
         env = dict(os.environ, OMP_NUM_THREADS=str(threads))
         r = subprocess.run(argv, capture_output=True, text=True, env=env)
         if r.returncode != 0:
@@ -65,16 +67,17 @@ def main() -> int:
     out.mkdir(parents=True, exist_ok=True)
     builds = []
     for spec in a.build:
-        label, _, d = spec.partition("=")
+        label, _, rest = spec.partition("=")
+        d, _, extra = rest.partition("::")
         exe = Path(d) / "problems" / "column_collapse" / "gransph_column_collapse"
         if not exe.exists():
             print(f"error: {exe} not found", file=sys.stderr)
             return 2
-        builds.append((label, exe))
+        builds.append((label, exe, extra.split()))
     rows = []
     for dp in sorted(a.dp, reverse=True):  # coarse first; each spacing with every build in turn
-        for label, exe in builds:
-            r = run_one(exe, a.configuration, dp, a.t_end, a.threads, a.peak_after)
+        for label, exe, extra in builds:
+            r = run_one(exe, a.configuration, dp, a.t_end, a.threads, a.peak_after, extra)
             r.update(build=label, dp=dp)
             rows.append(r)
             print(f"{label:8s} dp {dp * 1e3:5.2f} mm: {r['particles']:7d} particles, {r['steps']:7d} steps, "
@@ -96,7 +99,7 @@ def main() -> int:
     others = [r for r in rows if r is not ref]
     for ax, key, title in ((axes[0], "front_error", f"runout x_f at t = {a.t_end} s"),
                            (axes[1], "p_peak_error", "peak excess pore pressure at Point A")):
-        error_panel(ax, others, [label for label, _ in builds], key, lambda r: f"{r['dp'] * 1e3:g} mm", floor=1e-6)
+        error_panel(ax, others, [b[0] for b in builds], key, lambda r: f"{r['dp'] * 1e3:g} mm", floor=1e-6)
         ax.set_ylabel(f"relative difference from {ref['build']} at {ref['dp'] * 1e3:g} mm")
         ax.set_title(title)
     fig.suptitle(f"{a.configuration} column collapse: run time against error ({a.threads} thread(s))")

@@ -11,7 +11,7 @@
 #   validation/device/call_perf.sh runs all of these in one device call (builds included).
 #
 # Sets: collapse staticbed dam2d hydro3d (fast path against sph.rebuild=always), lanes (wall list, lanes per particle,
-# fixed-dt check interval, cells per support, A/B), scaling3d_tp (the two-phase half of scaling3d), spheric, spheric_late (SPHERIC after
+# fixed-dt check interval, cells per support, A/B), rows (step 5, row ranges, alone), scaling3d_tp (the two-phase half of scaling3d), spheric, spheric_late (SPHERIC after
 # 2000 warm-up steps, t ~ 0.4 s: the surge has reached the obstacle), scaling2d (dam break, static bed), collapse2d
 # (column collapse at 4 mm ... 0.125 mm, adaptive dt), scaling3d (3D hydrostatic tank, 1e5 to 2e7 particles), double
 # (float then double on the same cases: needs BUILD_DOUBLE), cpu16 (needs BUILD_CPU). scaling3d also times the two-phase
@@ -235,6 +235,24 @@ for set in $SETS; do
         W=30 R=3 EST=10 bench lanes:default+cps2 spheric_dam_break 50 $sp sph.cells_per_support=2
         W=30 R=3 EST=10 bench lanes:rows spheric_dam_break 50 $sp sph.row_ranges=true
         W=30 R=3 EST=10 bench lanes:rows+cps2 spheric_dam_break 50 $sp sph.row_ranges=true sph.cells_per_support=2
+      }
+      ;;
+    rows)
+      # Fast path step 5 alone (sph.row_ranges) against the defaults, at 108 k and 27 k (two-phase collapse, fixed dt)
+      # and in SPHERIC 1.4 M, where also two cells per support with the wall passes over all particles (the wall
+      # list with 8 lanes cost +0.56 ms there in session 5).
+      log "fast path step 5: row ranges against the defaults; SPHERIC cells_per_support 2 with the walls over all"
+      # shellcheck disable=SC2086
+      {
+        for dpc in $(pick "0.001 0.002" "0.004 0.006"); do
+          W=50 R=5 EST=4 bench rows:default column_collapse 400 scene.dp=$dpc time.fixed_dt=1e-5
+          W=50 R=5 EST=4 bench rows:rows column_collapse 400 scene.dp=$dpc time.fixed_dt=1e-5 sph.row_ranges=true
+        done
+        sp="scene.dp=$(pick 0.0094 0.04)"
+        W=30 R=3 EST=10 bench rows:default spheric_dam_break 50 $sp
+        W=30 R=3 EST=10 bench rows:rows spheric_dam_break 50 $sp sph.row_ranges=true
+        W=30 R=3 EST=10 bench rows:cps2+walls-all spheric_dam_break 50 $sp sph.cells_per_support=2 gpu.wall_list=off
+        W=30 R=3 EST=10 bench rows:cps2+walls-all+rows spheric_dam_break 50 $sp sph.cells_per_support=2 gpu.wall_list=off sph.row_ranges=true
       }
       ;;
     scaling3d_tp)

@@ -22,6 +22,9 @@ struct EosPressure {
 
 /// Adami et al. (2012) wall state: p_w = (sum_f p_f W + (g - a_w) . sum_f rho_f r_wf W) / sum_f W, the wall density
 /// from the inverse EOS, and the no-slip ghost velocity 2 u_w - (sum_f u_f W / sum_f W). Fixed walls: a_w = 0.
+/// With no_tension, p_w >= p_background: above a free surface the hydrostatic term makes p_w negative, and the
+/// pressure term then pulls the surface particles up the wall (a "sticking" artefact that keeps a free-surface corner
+/// moving for ever); a wall can push, not pull.
 template <int D>
 struct AdamiWallState {
   ParticleView<D> p;
@@ -31,6 +34,7 @@ struct AdamiWallState {
   SmoothingKernel<D, real> kernel;
   TaitEos eos;
   Vec<D, real> gravity;
+  bool no_tension;
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     if (p.type[a] != static_cast<std::uint8_t>(ParticleType::wall)) return;
     const Vec<D, real> xa = p.pos[a];
@@ -51,7 +55,8 @@ struct AdamiWallState {
     svw = lane_sum(L, svw);
     const Vec<D, real> uw = p.vel[a];
     if (sw > real(0)) {
-      const real pw = (spw + dot(gravity, srw)) / sw;
+      real pw = (spw + dot(gravity, srw)) / sw;
+      if (no_tension && pw < eos.p_background) pw = eos.p_background;
       p.pressure[a] = pw;
       p.rho[a] = eos.density(pw);
       p.vel_ghost[a] = uw * real(2) - svw * (real(1) / sw);

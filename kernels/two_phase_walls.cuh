@@ -8,7 +8,8 @@
 namespace gransph::kernels {
 
 /// Pass A (before the strain pass): no-slip ghost velocities 2 u_wall - <u> of both phases and, two-phase, the fluid
-/// pressure p_w = (sum p_f W + g . sum rho_f r_wb W) / sum W with rho_w from the inverse EOS.
+/// pressure p_w = (sum p_f W + g . sum rho_f r_wb W) / sum W with rho_w from the inverse EOS; with no_tension
+/// floored at p_background (as AdamiWallState: no wall suction at a free surface).
 /// Both passes skip non-wall particles; the solver runs them over its wall list with a team of lanes per wall, or
 /// over all particles (for_walls in wall_list.hpp).
 template <int D, bool TwoPhase>
@@ -19,6 +20,7 @@ struct GranularWallsA {
   const index_t* cell_start;
   const index_t* cell_end;
   GranularModel<D> m;
+  bool no_tension;
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     if (p.type[a] != kWall) return;
@@ -51,7 +53,8 @@ struct GranularWallsA {
       p.vel_ghost[a] = uw * real(2) - sufw * inv;
       if (TwoPhase) {
         g.vel_s_ghost[a] = uw * real(2) - susw * inv;
-        const real pw = (spw + dot(m.gravity, srw)) * inv;
+        real pw = (spw + dot(m.gravity, srw)) * inv;
+        if (no_tension && pw < m.eos.p_background) pw = m.eos.p_background;
         p.pressure[a] = pw;
         p.rho[a] = m.eos.density(pw);
       }

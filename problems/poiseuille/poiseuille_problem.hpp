@@ -22,7 +22,7 @@ class PoiseuilleProblem : public Problem {
   }
   void declare(ParamSet& p) const override {
     const PoiseuilleConfig c;
-    declare_engine_parameters(p, 1.0, 0.1);
+    declare_engine_parameters(p, 1.0, 0.1, 1.5, /*wall no_tension: closed channel*/ false);
     declare_fluid_parameters(p, c.rho0, c.nu, 0.0, 0.1);
     p.add_real("scene.width", c.width, "m", "channel width L", 1e-9);
     p.add_real("scene.force", c.force, "m/s^2", "body force per unit mass along x", 0.0);

@@ -64,7 +64,7 @@ class PoiseuilleBedloadProblem : public Problem {
 
   void declare(ParamSet& p) const override {
     const auto c = PoiseuilleBedloadConfig::glass();
-    declare_engine_parameters(p, 8.0, 0.5);
+    declare_engine_parameters(p, 8.0, 0.5, 1.5, /*wall no_tension: closed channel*/ false);
     p.add_string("scene.case", "glass",
                  "glass (rho_s 2490, d 132 um, G 1e9 Pa, chi 4.85) or pmma (rho_s 1177, d 193 um, G 1e8 Pa, "
                  "chi 4.87); sets granular.rho_s, granular.d, granular.G and granular.chi unless they are given",

@@ -8,7 +8,7 @@
 namespace gransph {
 
 void declare_engine_parameters(ParamSet& p, double default_end_time, double default_frame_interval,
-                               double default_h_factor) {
+                               double default_h_factor, bool default_wall_no_tension) {
   p.add_real("time.end", default_end_time, "s", "simulated time at which the run stops", 0.0);
   p.add_int("time.max_steps", 0, "-", "stop after this many steps (0: no limit); for benchmarks and comparisons", 0);
   p.add_real("time.fixed_dt", 0.0, "s", "fixed time step; 0 = adaptive (acoustic, force and viscous limits)", 0.0);
@@ -46,6 +46,10 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
                "when to rebuild the neighbour lists: skin (displacement check) or always (every step)", {"skin", "always"});
   p.add_string("wall.model", "adami", "wall treatment: adami (dummy particles, Adami et al. 2012) or dynamic",
                {"adami", "dynamic"});
+  p.add_bool("wall.no_tension", default_wall_no_tension,
+             "Adami walls: floor the extrapolated fluid pressure of a wall particle at the background pressure, so that "
+             "wall particles above a free surface do not pull the water up the wall (on for open tanks; off in closed "
+             "channels, where it would only bias low pressures; see docs/model.md)");
   p.add_real("output.frame_interval", default_frame_interval, "s", "simulated time between frames; 0 = none", 0.0);
   p.add_real("output.probe_interval", default_frame_interval / 10, "s", "simulated time between probe samples", 0.0);
   p.add_real("output.checkpoint_interval", default_end_time / 4, "s",
@@ -73,6 +77,7 @@ Numerics numerics_from(const ParamSet& p) {
   n.rebuild_every_step = p.string("sph.rebuild") == "always";
   n.cells_per_support = static_cast<int>(p.integer("sph.cells_per_support"));
   n.row_ranges = p.boolean("sph.row_ranges");
+  n.wall_no_tension = p.boolean("wall.no_tension");
   n.fixed_dt_check_interval = static_cast<int>(p.integer("time.fixed_dt_check_interval"));
   n.lanes = static_cast<int>(p.integer("gpu.lanes"));
   n.wall_lanes = static_cast<int>(p.integer("gpu.wall_lanes"));

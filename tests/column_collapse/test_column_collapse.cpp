@@ -15,16 +15,17 @@ namespace {
 using Solver = GranularSolver<Features<2, Phases::two_phase, true, true>>;
 
 struct CollapseRun {
-  double front0 = 0, front = 0, max_speed_before_gate = 0, p_max = -1e30, p_min = 1e30;
+  double front0 = 0, front = 0, max_speed_before_gate = 0, p_max = -1e30, p_min = 1e30, min_wall_p = 1e30;
 };
 
-CollapseRun run_case(const std::string& which, double c1K, double t_end, double gate_time = 0) {
+CollapseRun run_case(const std::string& which, double c1K, double t_end, double gate_time = 0,
+                     Numerics n = Numerics{}) {
   auto c = ColumnCollapseConfig::paper(which);
   c.dp = 6e-3;
   c.material.c1K = c1K;
   c.gate_open_time = gate_time;
   auto built = build_column_collapse(c);
-  Solver s(built.scene.particles, built.scene.domain, built.scene.model, Numerics{});
+  Solver s(built.scene.particles, built.scene.domain, built.scene.model, n);
   const Vec<2, real> A{{real(0.025), real(0.5 * c.dp)}};
   const double p_hydro = c.material.rho_f * c.g * (c.water_depth - A[1]);
   CollapseRun r;
@@ -46,7 +47,11 @@ CollapseRun run_case(const std::string& which, double c1K, double t_end, double 
     }
   }
   s.refresh();
-  r.front = collapse_front(s.snapshot(), s.solid_fraction(), 0.3);
+  const auto snap = s.snapshot();
+  r.front = collapse_front(snap, s.solid_fraction(), 0.3);
+  for (std::size_t i = 0; i < snap.size(); ++i)
+    if (snap.type[i] == static_cast<std::uint8_t>(ParticleType::wall))
+      r.min_wall_p = std::min(r.min_wall_p, double(snap.pressure[i]));
   std::printf("%s c1K=%g: front %.4f -> %.4f m, excess pore pressure at A in [%.1f, %.1f] Pa, max |u_s| before "
               "the gate %.3g m/s\n", which.c_str(), c1K, r.front0, r.front, r.p_min, r.p_max, r.max_speed_before_gate);
   return r;
@@ -57,6 +62,9 @@ TEST(ColumnCollapse, StaticBehindTheGateThenCollapses) {
   const CollapseRun r = run_case("loose", 2.5, 0.15, 0.05);
   EXPECT_LT(r.max_speed_before_gate, 5e-3);  // at rest before the gate opens (free fall of 0.05 s would be 0.3 m/s)
   EXPECT_GT(r.front, r.front0 + 0.006);       // and moving after
+  // The flume's walls rise above the water: their extrapolated pore pressure is floored at 0 there (wall.no_tension)
+  // instead of pulling the surface up the wall. (refresh() recomputes the wall pressures.)
+  EXPECT_GE(r.min_wall_p, 0.0);
 }
 
 TEST(ColumnCollapse, LoosePorePressureRisesThroughContraction) {
@@ -73,3 +81,4 @@ TEST(ColumnCollapse, DensePorePressureFallsAndItsFrontIsSlower) {
   EXPECT_LT(dense.p_min, -50.0);  // dilatant: suction at Point A
   EXPECT_GT(loose.front - loose.front0, dense.front - dense.front0);
 }
+

@@ -15,9 +15,9 @@ struct Result {
   double l2, uf, us, dm, dphi;
 };
 template <int D = 2>
-Result settle(StaticBedConfig c, double t_end, std::uint64_t max_steps = ~std::uint64_t(0)) {
+Result settle(StaticBedConfig c, double t_end, std::uint64_t max_steps = ~std::uint64_t(0), Numerics n = Numerics{}) {
   auto s = build_static_bed<D>(c);
-  GranularSolver<Features<D, Phases::two_phase, false, true>> solver(s.particles, s.domain, s.model, Numerics{});
+  GranularSolver<Features<D, Phases::two_phase, false, true>> solver(s.particles, s.domain, s.model, n);
   const auto d0 = solver.diagnostics();
   while (solver.time() < t_end && solver.steps() < max_steps) solver.step();
   solver.refresh();

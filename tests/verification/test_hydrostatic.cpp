@@ -10,9 +10,9 @@ using namespace gransph::problems;
 
 namespace {
 template <int D>
-void settle_and_check(HydrostaticConfig c, double t_end) {
+void settle_and_check(HydrostaticConfig c, double t_end, Numerics n = Numerics{}) {
   auto s = build_hydrostatic<D>(c);
-  FluidSolver<FluidFeatures<D>> solver(s.particles, s.domain, s.model, Numerics{});
+  FluidSolver<FluidFeatures<D>> solver(s.particles, s.domain, s.model, n);
   const auto d0 = solver.diagnostics();
   while (solver.time() < t_end) solver.step();
   const auto d = solver.diagnostics();
@@ -123,4 +123,34 @@ TEST(Hydrostatic, LaneCountsMustBePowersOfTwo) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   }
+}
+
+// Adami walls above a free surface: the extrapolation's hydrostatic term makes their pressure negative, and the
+// pressure term then pulls the surface water up the wall (a corner that never comes to rest). With
+// Numerics::wall_no_tension (wall.no_tension, on for open tanks) no wall particle's pressure falls below the
+// background, and the tank still matches rho0 g (H - z); without it the tension is there (so this test can fail).
+TEST(Hydrostatic, WallsAboveTheSurfaceDoNotPull) {
+  HydrostaticConfig c;
+  c.particles_deep = 16;
+  auto s = build_hydrostatic<2>(c);
+  double min_wall_p[2] = {0, 0}, err[2] = {0, 0};
+  for (int clip = 0; clip < 2; ++clip) {
+    Numerics n;
+    n.wall_no_tension = clip == 1;
+    FluidSolver<FluidFeatures<2>> solver(s.particles, s.domain, s.model, n);
+    while (solver.time() < 0.5) solver.step();
+    solver.probe({});
+    const auto snap = solver.snapshot();
+    double mp = 1e30;
+    for (std::size_t i = 0; i < snap.size(); ++i)
+      if (snap.type[i] == static_cast<std::uint8_t>(ParticleType::wall)) mp = std::min(mp, double(snap.pressure[i]));
+    min_wall_p[clip] = mp;
+    err[clip] = hydrostatic_pressure_error<2>(c, snap);
+  }
+  std::printf("walls above the surface: lowest wall pressure %.4g Pa without the floor, %.4g Pa with it; L2(p) %.4g / "
+              "%.4g\n", min_wall_p[0], min_wall_p[1], err[0], err[1]);
+  const double dp_head = c.rho0 * c.g * c.dp();  // one particle row of water
+  EXPECT_LT(min_wall_p[0], -0.5 * dp_head);  // the tension the floor removes
+  EXPECT_GE(min_wall_p[1], 0.0);
+  EXPECT_LT(err[1], 0.02);
 }

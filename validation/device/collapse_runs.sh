@@ -7,6 +7,7 @@
 #
 #   BIN=devbin BUDGET=300 RUNS="loose loose-c1K0" validation/device/collapse_runs.sh
 # A run is NAME[:extra args], NAME one of the presets below or any name with its args after ':' (commas = spaces).
+# SERIAL=1 runs them one after another (BUDGET seconds each) instead of all at once.
 set -uo pipefail
 OUT="${OUT:-/tmp/gransph-out}"
 BIN="${BIN:-build/cuda}"
@@ -34,10 +35,14 @@ for spec in $RUNS; do
   resume=""
   [ -f "runs/$name/checkpoint.h5" ] && resume="--resume"
   log "start $name ($args) $resume"
-  timeout -s INT -k 60 "$BUDGET" "$B" $common $args -o "runs/$name" $resume > "res/$name.log" 2>&1 &
-  pids+=($!)
+  if [ "${SERIAL:-0}" = 1 ]; then  # one at a time, the card alone (processes sharing it run ~3x slower each)
+    timeout -s INT -k 60 "$BUDGET" "$B" $common $args -o "runs/$name" $resume > "res/$name.log" 2>&1
+  else
+    timeout -s INT -k 60 "$BUDGET" "$B" $common $args -o "runs/$name" $resume > "res/$name.log" 2>&1 &
+    pids+=($!)
+  fi
 done
-wait "${pids[@]}"
+[ ${#pids[@]} -gt 0 ] && wait "${pids[@]}"
 for spec in $RUNS; do
   name="${spec%%:*}"
   log "$name: $(grep -E '^(done|resumed|signal|error)' res/$name.log | tr '\n' ' ' | cut -c1-300)"

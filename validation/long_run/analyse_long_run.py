@@ -4,7 +4,10 @@ the relative drift of the fluid mass and of the solid volume, the largest fluid 
 (spurious velocities must not grow), and the drift of the probed solid pressure and phi_s (the bed must not move).
 Writes a CSV of the windows and, with matplotlib, a figure.
 
-  validation/long_run/analyse_long_run.py RUN_DIR [--windows 10] [--out long_run]
+  validation/long_run/analyse_long_run.py RUN_DIR [--windows 10] [--out long_run] [--from T]
+
+--from T analyses only the samples at t >= T (a hold resumed from a settled state: the drifts are then taken
+against the first sample kept). A column-collapse run's front and wall height (collapse series) are added per window.
 """
 import argparse
 import csv
@@ -23,21 +26,38 @@ def main() -> int:
     ap.add_argument("run_dir")
     ap.add_argument("--windows", type=int, default=10, help="number of equal time windows")
     ap.add_argument("--out", default=None, help="output prefix (default RUN_DIR/long_run)")
+    ap.add_argument("--from", dest="t_from", type=float, default=None, help="analyse only samples at t >= T [s]")
     a = ap.parse_args()
     run = Path(a.run_dir)
-    d = gransph_io.read_series(run / "diagnostics")["columns"]
-    p = gransph_io.read_series(run / "probes")["columns"] if (run / "probes.csv").exists() or \
-        (run / "probes.h5").exists() else None
+
+    def series(name):
+        if not ((run / f"{name}.csv").exists() or (run / f"{name}.h5").exists()):
+            return None
+        cols = gransph_io.read_series(run / name)["columns"]
+        if a.t_from is not None:
+            keep = cols["time"] >= a.t_from
+            cols = {k: v[keep] for k, v in cols.items()}
+        return cols
+
+    d = series("diagnostics")
+    if d is None or len(d["time"]) < 2:
+        print(f"error: {run}: fewer than two diagnostics samples" + (f" at t >= {a.t_from}" if a.t_from else ""),
+              file=sys.stderr)
+        return 1
+    p = series("probes")
+    cc = series("collapse")
     t, steps = d["time"], d["step"]
     out = Path(a.out) if a.out else run / "long_run"
     m0, v0 = d["fluid_mass"][0], d["solid_volume"][0]
-    print(f"{run}: {int(steps[-1])} steps, t = {t[0]:.4g} .. {t[-1]:.4g} s, {len(t)} samples")
+    print(f"{run}: steps {int(steps[0])} .. {int(steps[-1])} ({int(steps[-1] - steps[0])}), t = {t[0]:.4g} .. "
+          f"{t[-1]:.4g} s, {len(t)} samples")
     print(f"  fluid mass drift   max |m/m0 - 1| = {np.max(np.abs(d['fluid_mass'] / m0 - 1)):.3e}")
     print(f"  solid volume drift max |V/V0 - 1| = {np.max(np.abs(d['solid_volume'] / v0 - 1)):.3e}")
-    edges = np.linspace(t[0], t[-1], a.windows + 1)
+    windows = max(1, min(a.windows, len(t) - 1))  # a short run: fewer windows, not an empty one
+    edges = np.linspace(t[0], t[-1], windows + 1)
     rows = []
     probe_cols = [c for c in (p or {}) if c.startswith(("p_s_", "phi_s_"))]
-    for k in range(a.windows):
+    for k in range(windows):
         sel = (t >= edges[k]) & (t <= edges[k + 1])
         row = {"t_from": edges[k], "t_to": edges[k + 1],
                "max_speed_fluid": float(np.max(d["max_speed_fluid"][sel])),
@@ -47,7 +67,13 @@ def main() -> int:
             ps = (p["time"] >= edges[k]) & (p["time"] <= edges[k + 1])
             for c in probe_cols:
                 row[c] = float(np.mean(p[c][ps])) if np.any(ps) else float("nan")
+        if cc is not None:
+            cs = (cc["time"] >= edges[k]) & (cc["time"] <= edges[k + 1])
+            for c in ("front", "height"):
+                row[c] = float(np.mean(cc[c][cs])) if np.any(cs) else float("nan")
         rows.append(row)
+    if cc is not None:
+        probe_cols = probe_cols + ["front", "height"]
     print(f"  {'window [s]':>17s} {'max|u_f|':>10s} {'max|u_s|':>10s} {'KE max':>10s} " +
           " ".join(f"{c:>12s}" for c in probe_cols))
     for r in rows:

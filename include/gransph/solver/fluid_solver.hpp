@@ -48,6 +48,7 @@ struct Numerics {
   bool rebuild_every_step = false;  ///< true: rebuild the cell lists before every step (no skin check)
   int cells_per_support = 1;        ///< 1: cells of (1 + skin) 2h, 3^D visited; 2: half that, 5^D visited
   bool row_ranges = false;          ///< neighbour loops take each row of cells as one particle range
+  bool wall_no_tension = true;      ///< Adami walls: extrapolated fluid pressure floored at p_background
   int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n)
   int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
   int wall_list = -1;  ///< 1: wall passes over the wall list; 0: over all particles (the reference); -1: auto
@@ -408,7 +409,7 @@ class FluidSolver {
       for_walls(walls_, num_, n_, "adami_wall_state",
                 kernels::AdamiWallState<D>{v, grid_, nb_.cell_start(), nb_.cell_end(),
                                            SmoothingKernel<D, real>(model_.kernel, model_.h), model_.eos,
-                                           model_.gravity});
+                                           model_.gravity, num_.wall_no_tension});
     }
   }
   void compute_rates() {

@@ -499,7 +499,7 @@ class GranularSolver {
       parallel_for("dry_state", n_, DryState{p, g, m_.rho_s});
     }
     const int L = num_.lanes;  // resolved from "auto" in the constructor
-    for_walls(walls_, num_, n_, "granular_walls_a", kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_});
+    for_walls(walls_, num_, n_, "granular_walls_a", kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension});
     parallel_for_lanes("granular_strain", n_, L,
                        kernels::GranularStrain<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{p, g, grid_, cs, ce, m_});
     if constexpr (!kTwoPhase) parallel_for("dry_pressure", n_, DryPressure{p, g});

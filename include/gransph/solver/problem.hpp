@@ -47,9 +47,10 @@ class Problem {
   void on_finish(S&, const ParamSet&, const std::filesystem::path&) const {}
 };
 
-/// Declares the engine's numerical and output parameters (shared by all problems).
+/// Declares the engine's numerical and output parameters (shared by all problems). `default_wall_no_tension`:
+/// the default of wall.no_tension (true for scenes with a free surface, false for closed channels).
 void declare_engine_parameters(ParamSet& p, double default_end_time, double default_frame_interval,
-                               double default_h_factor = 1.5);
+                               double default_h_factor = 1.5, bool default_wall_no_tension = true);
 
 /// Declares the fluid parameters with the given defaults.
 void declare_fluid_parameters(ParamSet& p, double rho0, double nu, double alpha_av, double delta);

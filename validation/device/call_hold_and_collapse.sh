@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# One device call with carried binaries (devbin/cuda: built on the project machine with nvcc for sm_90, no VTK),
+# its parts one after another so that each has the card alone (two processes sharing it run ~3x slower each):
+#   tests    a few GPU test binaries (neighbours incl. row ranges, hydrostatic incl. the wall-tension floor, collapse);
+#   rows     benchmarks/run_device.sh SETS=rows (fast path step 5 A/B; bench.json/csv under $OUT/bench);
+#   hold     the settled loose deposit held for HOLD_STEPS steps: resumed from the checkpoint carried in
+#            runs-hold/deposit-6mm (settled on the CPU), stopped by SIGINT after HOLD_SHARE s at most; analysed with
+#            validation/long_run/analyse_long_run.py --from (the hold only) and frame_speeds.py;
+#   collapse validation/device/collapse_runs.sh SERIAL=1 with COLLAPSE_RUNS, COLLAPSE_SHARE s each (runs/ carried back
+#            as $OUT/collapse/runs.tar.gz for the next call).
+#   PARTS="tests rows hold collapse" BUDGET=560 validation/device/call_hold_and_collapse.sh
+set -uo pipefail
+T0=$(date +%s)
+OUT="${OUT:-/tmp/gransph-call}"
+B="${B:-devbin/cuda}"
+BUDGET="${BUDGET:-560}"
+PARTS="${PARTS:-tests rows hold collapse}"
+HOLD_DIR="${HOLD_DIR:-runs-hold/deposit-6mm}"
+HOLD_STEPS="${HOLD_STEPS:-1000000}"
+HOLD_SHARE="${HOLD_SHARE:-330}"
+COLLAPSE_RUNS="${COLLAPSE_RUNS:-loose}"
+COLLAPSE_SHARE="${COLLAPSE_SHARE:-150}"
+mkdir -p "$OUT" res
+now() { echo $(( $(date +%s) - T0 )); }
+left() { echo $(( BUDGET - $(now) )); }
+log() { echo "[+$(now)s] $*" | tee -a "$OUT/summary.txt"; }
+has() { [[ " $PARTS " == *" $1 "* ]]; }
+nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a "$OUT/summary.txt"
+log "binaries: $(cat "$B/COMMIT" 2>/dev/null || echo unknown commit); parts: $PARTS"
+
+if has tests; then
+  for spec in "test_neighbours:*" "test_hydrostatic:*Tank2D:*Walls*" "test_column_collapse:*"; do
+    t="${spec%%:*}"; filter="${spec#*:}"
+    exe=$(find "$B/tests" -name "$t" -type f | head -1)
+    [ -x "$exe" ] || { log "$t: not carried"; continue; }
+    timeout 120 "$exe" --gtest_brief=1 --gtest_filter="$filter" > "res/$t.log" 2>&1
+    log "$t (GPU) rc $?: $(grep -E 'PASSED|FAILED' "res/$t.log" | tr '\n' ' ' | cut -c1-200)"
+    grep -E "walls above|hydrostatic 2D|front" "res/$t.log" | head -4 | tee -a "$OUT/summary.txt"
+  done
+  cp res/test_*.log "$OUT/" 2>/dev/null
+fi
+
+if has rows; then
+  OUT="$OUT/bench" LOGDIR="$OUT/bench" BUILD="$B" SKIP_BUILD=1 HEADER=0 SETS=rows DEADLINE=$(( T0 + BUDGET - 60 )) \
+    benchmarks/run_device.sh > res/rows.log 2>&1
+  log "rows set rc $?"
+  tail -15 res/rows.log | tee -a "$OUT/summary.txt"
+fi
+
+if has hold; then
+  share=$(( $(left) - 40 ))
+  [ "$share" -gt "$HOLD_SHARE" ] && share=$HOLD_SHARE
+  if [ -f "$HOLD_DIR/checkpoint.h5" ] && [ "$share" -gt 30 ]; then
+    log "hold: $HOLD_DIR, $HOLD_STEPS steps (<= $share s)"
+    timeout -s INT -k 30 "$share" "$B/problems/column_collapse/gransph_column_collapse" -o "$HOLD_DIR" --resume \
+      --time.max_steps "$HOLD_STEPS" --time.end 1e9 --output.frame_interval 2.5 --output.probe_interval 0.05 \
+      --output.checkpoint_interval 10 --output.progress_interval 60 > res/hold.log 2>&1
+    log "hold rc $?: $(grep -E '^(resumed|done|signal|error)' res/hold.log | tr '\n' ' ' | cut -c1-400)"
+    t0=$(grep -oE 'resumed from .* at t = [0-9.e+-]+' res/hold.log | grep -oE '[0-9.e+-]+$')
+    MPLBACKEND=Agg timeout 60 python3 validation/long_run/analyse_long_run.py "$HOLD_DIR" --from "${t0:-0}" \
+      --out res/hold > res/hold-analysis.txt 2>&1
+    log "analysis rc $?"
+    tail -16 res/hold-analysis.txt | tee -a "$OUT/summary.txt"
+    timeout 60 python3 validation/long_run/frame_speeds.py "$HOLD_DIR" --csv res/hold-frame-speeds.csv \
+      > res/hold-frames.txt 2>&1
+    tail -6 res/hold-frames.txt | tee -a "$OUT/summary.txt"
+    # everything but the frames (the last kept); the next call can hold on from the checkpoint
+    last=$(ls "$HOLD_DIR"/frames_*.h5 2>/dev/null | tail -1)
+    { find "$HOLD_DIR" -type f ! -name 'frames_*'; [ -n "$last" ] && echo "$last"; } > res/hold-list.txt
+    tar czf "$OUT/hold.tar.gz" -T res/hold-list.txt
+    cp res/hold* "$OUT/" 2>/dev/null
+  else
+    log "hold skipped (no $HOLD_DIR/checkpoint.h5 or no time: $share s)"
+  fi
+fi
+
+if has collapse; then
+  share=$(( ($(left) - 40) / $(echo $COLLAPSE_RUNS | wc -w) ))
+  [ "$share" -gt "$COLLAPSE_SHARE" ] && share=$COLLAPSE_SHARE
+  if [ "$share" -gt 30 ]; then
+    log "collapse runs ($COLLAPSE_RUNS), $share s each"
+    OUT="$OUT/collapse" BIN="$B" BUDGET="$share" SERIAL=1 RUNS="$COLLAPSE_RUNS" validation/device/collapse_runs.sh \
+      > res/collapse.log 2>&1
+    log "collapse rc $?"
+    tail -12 res/collapse.log | tee -a "$OUT/summary.txt"
+  else
+    log "collapse skipped (no time: $share s each)"
+  fi
+fi
+log "done in $(now) s"
