@@ -11,7 +11,7 @@
 #   validation/device/call_perf.sh runs all of these in one device call (builds included).
 #
 # Sets: collapse staticbed dam2d hydro3d (fast path against sph.rebuild=always), lanes (wall list, lanes per particle,
-# fixed-dt check interval, cells per support, A/B), rows (step 5, row ranges, alone), scaling3d_tp (the two-phase half of scaling3d), spheric, spheric_late (SPHERIC after
+# fixed-dt check interval, cells per support, A/B), rows (step 5, row ranges, alone), largest3d (the largest two-phase 3D problem in the card's memory), scaling3d_tp (the two-phase half of scaling3d), spheric, spheric_late (SPHERIC after
 # 2000 warm-up steps, t ~ 0.4 s: the surge has reached the obstacle), scaling2d (dam break, static bed), collapse2d
 # (column collapse at 4 mm ... 0.125 mm, adaptive dt), scaling3d (3D hydrostatic tank, 1e5 to 2e7 particles), double
 # (float then double on the same cases: needs BUILD_DOUBLE), cpu16 (needs BUILD_CPU). scaling3d also times the two-phase
@@ -257,6 +257,32 @@ for set in $SETS; do
       ;;
     scaling3d_tp)
       scaling3d_two_phase
+      ;;
+    largest3d)
+      # The largest two-phase 3D problem that fits the card (issue 6, target 3): the static bed at 2.0e7 particles
+      # gives the device bytes per particle, then n x n columns sized for 85 % of the free memory run a few steps.
+      log "largest two-phase 3D problem: static bed, sized from the bytes per particle at 2.0e7"
+      # shellcheck disable=SC2086
+      W=2 R=1 NP=1 EST=40 bench largest3d:probe static_bed 5 scene.dim=3 $STATIC_BED scene.columns=$(pick 421 12)
+      cols=$(python3 - "$OUT/bench.json" "$(pick 0 1)" <<'PY'
+import json, math, subprocess, sys
+try:
+    rows = json.load(open(sys.argv[1]))
+except (OSError, ValueError):
+    rows = []
+rows = [r for r in rows if r.get("label") == "largest3d:probe" and r.get("device_bytes_per_particle", 0) > 0]
+if sys.argv[2] == "1" or not rows:
+    print(14)
+    sys.exit()
+bpp = rows[-1]["device_bytes_per_particle"]
+free = int(subprocess.run(["nvidia-smi", "--query-gpu=memory.free", "--format=csv,noheader,nounits"],
+                          capture_output=True, text=True).stdout.split()[0]) * 2**20
+print(int(math.sqrt(0.85 * free / bpp / 113)))
+PY
+)
+      log "  largest3d: $cols x $cols columns (~$(( cols * cols * 113 )) particles)"
+      # shellcheck disable=SC2086
+      W=1 R=1 NP=1 EST=150 bench largest3d:max static_bed 3 scene.dim=3 $STATIC_BED scene.columns=$cols
       ;;
     double)
       if [ -z "${BUILD_DOUBLE:-}" ] || ! "$BUILD_DOUBLE/benchmarks/gransph_bench" --list > /dev/null 2>&1; then

@@ -2,19 +2,21 @@
 # One device call with carried binaries (devbin/cuda: built on the project machine with nvcc for sm_90, no VTK),
 # its parts one after another so that each has the card alone (two processes sharing it run ~3x slower each):
 #   tests    a few GPU test binaries (neighbours incl. row ranges, hydrostatic incl. the wall-tension floor, collapse);
-#   rows     benchmarks/run_device.sh SETS=rows (fast path step 5 A/B; bench.json/csv under $OUT/bench);
+#   bench    benchmarks/run_device.sh SETS="$BENCH_SETS" (default rows: fast path step 5 A/B; bench.json/csv
+#            under $OUT/bench);
 #   hold     the settled loose deposit held for HOLD_STEPS steps: resumed from the checkpoint carried in
 #            runs-hold/deposit-6mm (settled on the CPU), stopped by SIGINT after HOLD_SHARE s at most; analysed with
 #            validation/long_run/analyse_long_run.py --from (the hold only) and frame_speeds.py;
 #   collapse validation/device/collapse_runs.sh SERIAL=1 with COLLAPSE_RUNS, COLLAPSE_SHARE s each (runs/ carried back
 #            as $OUT/collapse/runs.tar.gz for the next call).
-#   PARTS="tests rows hold collapse" BUDGET=560 validation/device/call_hold_and_collapse.sh
+#   PARTS="tests bench hold collapse" BUDGET=560 validation/device/call_hold_and_collapse.sh
 set -uo pipefail
 T0=$(date +%s)
 OUT="${OUT:-/tmp/gransph-call}"
 B="${B:-devbin/cuda}"
 BUDGET="${BUDGET:-560}"
-PARTS="${PARTS:-tests rows hold collapse}"
+PARTS="${PARTS:-tests bench hold collapse}"
+BENCH_SETS="${BENCH_SETS:-rows}"
 HOLD_DIR="${HOLD_DIR:-runs-hold/deposit-6mm}"
 HOLD_STEPS="${HOLD_STEPS:-1000000}"
 HOLD_SHARE="${HOLD_SHARE:-330}"
@@ -40,11 +42,11 @@ if has tests; then
   cp res/test_*.log "$OUT/" 2>/dev/null
 fi
 
-if has rows; then
-  OUT="$OUT/bench" LOGDIR="$OUT/bench" BUILD="$B" SKIP_BUILD=1 HEADER=0 SETS=rows DEADLINE=$(( T0 + BUDGET - 60 )) \
-    benchmarks/run_device.sh > res/rows.log 2>&1
-  log "rows set rc $?"
-  tail -15 res/rows.log | tee -a "$OUT/summary.txt"
+if has bench; then
+  OUT="$OUT/bench" LOGDIR="$OUT/bench" BUILD="$B" SKIP_BUILD=1 HEADER=0 SETS="$BENCH_SETS" \
+    DEADLINE=$(( T0 + BUDGET - ${BENCH_RESERVE:-60} )) benchmarks/run_device.sh > res/bench.log 2>&1
+  log "bench sets ($BENCH_SETS) rc $?"
+  tail -15 res/bench.log | tee -a "$OUT/summary.txt"
 fi
 
 if has hold; then
@@ -57,7 +59,8 @@ if has hold; then
       --output.checkpoint_interval 10 --output.progress_interval 60 > res/hold.log 2>&1
     log "hold rc $?: $(grep -E '^(resumed|done|signal|error)' res/hold.log | tr '\n' ' ' | cut -c1-400)"
     t0=$(grep -oE 'resumed from .* at t = [0-9.e+-]+' res/hold.log | grep -oE '[0-9.e+-]+$')
-    MPLBACKEND=Agg timeout 60 python3 validation/long_run/analyse_long_run.py "$HOLD_DIR" --from "${t0:-0}" \
+    from=$(awk -v t="${t0:-0}" 'BEGIN { print t - 1e-3 }')  # the printed time is rounded: keep the resume sample
+    MPLBACKEND=Agg timeout 60 python3 validation/long_run/analyse_long_run.py "$HOLD_DIR" --from "$from" \
       --out res/hold > res/hold-analysis.txt 2>&1
     log "analysis rc $?"
     tail -16 res/hold-analysis.txt | tee -a "$OUT/summary.txt"
