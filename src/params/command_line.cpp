@@ -33,7 +33,7 @@ struct EngineOption {
 };
 constexpr EngineOption engine_options[] = {{"config", 1},       {"output", 1},       {"resume", 2},
                                            {"print-config", 0}, {"write-config", 1}, {"help", 0},
-                                           {"version", 0}};
+                                           {"version", 0},      {"resume-changing", 1}};
 
 const EngineOption* engine_option(const std::string& name) {
   for (const auto& o : engine_options)
@@ -96,6 +96,19 @@ class Tokenizer {
         r.options.resume = true;
         if (has_inline) r.options.resume_file = inline_value;
         else if (next_is_value()) r.options.resume_file = args_[++i_];
+        return;
+      }
+      if (name == "resume-changing") {
+        const std::string v = required_value(option, "NAME[,NAME...]", has_inline, inline_value);
+        std::size_t b = 0;
+        while (b <= v.size()) {
+          const std::size_t e = std::min(v.find(',', b), v.size());
+          const std::string key = v.substr(b, e - b);
+          if (key.empty()) throw ParamError("option '--resume-changing' needs parameter names separated by commas", name);
+          if (!params_.contains(key)) unknown_option("--" + key);
+          r.options.resume_changing.push_back(key);
+          b = e + 1;
+        }
         return;
       }
       const std::string v = required_value(option, name == "output" ? "DIR" : "FILE", has_inline, inline_value);
@@ -214,6 +227,8 @@ std::optional<int> parse(int argc, const char* const* argv, const std::string& p
     params.set(name, value, ParamSource::CommandLine, " on the command line");
   params.validate();
 
+  if (!r.options.resume_changing.empty() && !r.options.resume)
+    throw ParamError("option '--resume-changing' needs --resume", "resume-changing");
   if (!r.output_given) r.options.output_dir = options.output_dir;
   if (r.options.output_dir.empty()) r.options.output_dir = "out/" + program_name;
   if (!r.options.dump_config_file.empty()) write_config(params, r.options.dump_config_file);

@@ -61,6 +61,8 @@ std::string help_text(const std::string& program_name, const std::string& descri
                       {"--config FILE", "read parameters from a TOML or INI file (repeatable; later files win)"},
                       {"-o, --output DIR", "output directory (default: out/" + program_name + ")"},
                       {"--resume [FILE]", "continue from a checkpoint (default: the latest in the output directory)"},
+                      {"--resume-changing NAMES", "with --resume: these parameters (comma-separated) may differ from "
+                                                  "the checkpoint's; the run goes on with the new values"},
                       {"--print-config", "print all parameters as TOML and exit"},
                       {"--write-config FILE", "write all parameters as TOML to FILE, then run"},
                       {"-h, --help", "print this help and exit"},

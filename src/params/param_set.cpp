@@ -16,7 +16,7 @@ namespace {
 
 /// Names taken by the engine options of parse_command_line().
 const char* const reserved_names[] = {"config", "output", "o", "resume", "print-config", "write-config",
-                                      "help", "h", "version"};
+                                      "help", "h", "version", "resume-changing"};
 
 bool valid_component(const std::string& c) {
   if (c.empty() || c[0] == '-') return false;

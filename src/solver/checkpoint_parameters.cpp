@@ -1,4 +1,7 @@
+#include <algorithm>
+#include <iostream>
 #include <sstream>
+#include <vector>
 #include <string>
 
 #include "gransph/params/param_error.hpp"
@@ -31,7 +34,8 @@ std::string to_param_text(std::string v) {
 }
 }  // namespace
 
-void apply_checkpoint_parameters(ParamSet& params, const std::string& json, const std::string& file) {
+void apply_checkpoint_parameters(ParamSet& params, const std::string& json, const std::string& file,
+                                 const std::vector<std::string>& changing) {
   std::istringstream in(json);
   std::string line;
   while (std::getline(in, line)) {
@@ -50,6 +54,11 @@ void apply_checkpoint_parameters(ParamSet& params, const std::string& json, cons
       continue;
     }
     if (run_control(name)) continue;
+    if (std::find(changing.begin(), changing.end(), name) != changing.end()) {  // --resume-changing
+      std::cout << "resume: " << name << " = " << params.value_text(name) << " (the checkpoint was made with "
+                << text << ")\n";
+      continue;
+    }
     ParamSet probe = params;
     probe.set(name, text, ParamSource::Program, file);
     if (probe.value_text(name) != params.value_text(name))

@@ -24,13 +24,13 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
   p.add_string("sph.kernel", "wendland", "smoothing kernel", {"wendland", "cubic"});
   p.add_real("sph.cell_skin", 0.1, "-",
              "neighbour cells are (1 + skin) 2h wide; the lists are rebuilt when a particle has moved h skin", 0.0, 1.0);
-  p.add_int("sph.cells_per_support", 1, "-",
+  p.add_int("sph.cells_per_support", 0, "-",
             "neighbour cells per kernel support (plus skin): 1 visits 3^D cells, 2 visits 5^D half-size cells "
-            "(fewer distance checks, more cell lookups; see docs/performance.md)",
-            1, 2);
-  p.add_bool("sph.row_ranges", false,
+            "(fewer distance checks, more cell lookups); 0 = by dimension: 2 in 3D, 1 in 2D (see docs/performance.md)",
+            0, 2);
+  p.add_bool("sph.row_ranges", true,
              "neighbour loops take each row of 2R + 1 cells as one particle range (same pairs, same order, fewer "
-             "inner loops; off until measured on the GPU, see docs/performance.md)");
+             "inner loops: -4 to -14 % per step on the H100, see docs/performance.md)");
   p.add_int("gpu.lanes", 0, "-",
             "GPU threads per particle in the neighbour loops (1, 2, 4 ... 32: a team shares the loop; 0 = by size: 4 "
             "below 65 536 particles, 2 below 2 097 152, else 1; ignored on the CPU; see docs/performance.md)",

@@ -20,6 +20,7 @@ set(GRANSPH_CLI_CASES
     resume_equality
     resume_keeps_series
     resume_other_parameters
+    resume_changing
     no_duplicate_final_frame
     collapse_resume
     resume_vtp

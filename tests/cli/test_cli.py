@@ -320,6 +320,28 @@ class CliCase(unittest.TestCase):
         self.check("hydrostatic" in r.err and "dam_break" in r.err, "the message does not say which field differs", r)
         self.check(digest(hy) == before, "a refused resume modified the other problem's output folder")
 
+    def test_resume_changing(self):
+        hy = self.cwd / "hy"
+        r = self.run_bin("hydrostatic", "-o", hy, "--scene.particles_deep", "8", "--time.end", "0.01")
+        self.check_rc(r, 0)
+        # A physical parameter set to another value than the checkpoint's is refused, naming it ...
+        r = self.run_bin("hydrostatic", "-o", hy, "--resume", "--time.end", "0.02", "--fluid.nu", "2e-6")
+        self.check_rc(r, (2, 4))
+        self.check("fluid.nu" in r.err, "the refusal does not name fluid.nu", r)
+        # ... unless --resume-changing names it: the run goes on with the new value and says so.
+        r = self.run_bin("hydrostatic", "-o", hy, "--resume", "--resume-changing", "fluid.nu", "--time.end", "0.02",
+                         "--fluid.nu", "2e-6")
+        self.check_rc(r, 0)
+        self.check("resume: fluid.nu = 2e-06" in r.out or "resume: fluid.nu = 2e-6" in r.out,
+                   "the changed parameter is not reported", r)
+        # --resume-changing without --resume, or with an unknown name, is an input error.
+        r = self.run_bin("hydrostatic", "-o", self.cwd / "x", "--resume-changing", "fluid.nu")
+        self.check_rc(r, (2, 4))
+        self.check("--resume" in r.err, "the message does not say that --resume is needed", r)
+        r = self.run_bin("hydrostatic", "-o", hy, "--resume", "--resume-changing", "fluid.nuu")
+        self.check_rc(r, (2, 4))
+        self.check("fluid.nuu" in r.err, "the message does not name the unknown parameter", r)
+
     # ---- cases: information ----------------------------------------------------------------------------------------
 
     def test_help(self):

@@ -21,6 +21,9 @@ struct RunOptions {
   bool resume = false;
   /// The checkpoint given to --resume; empty means "the latest checkpoint in output_dir".
   std::string resume_file;
+  /// --resume-changing NAME[,NAME...]: parameters that may differ from the checkpoint's on resume (the run goes on
+  /// with the new values, e.g. a stiffer solid for holding a deposit); others must match it.
+  std::vector<std::string> resume_changing;
   /// --print-config: the TOML of all parameters was printed; the program should stop.
   bool print_config_only = false;
   /// --write-config FILE: the TOML of all (final) parameters was written to this file; the run goes on.

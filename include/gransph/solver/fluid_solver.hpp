@@ -46,8 +46,9 @@ struct Numerics {
   double dt_min = 1e-12;       ///< the run stops if the adaptive dt falls below this [s]
   double cell_skin = 0.1;      ///< cells are (1 + skin) 2h; the lists are rebuilt when a particle moved h skin
   bool rebuild_every_step = false;  ///< true: rebuild the cell lists before every step (no skin check)
-  int cells_per_support = 1;        ///< 1: cells of (1 + skin) 2h, 3^D visited; 2: half that, 5^D visited
-  bool row_ranges = false;          ///< neighbour loops take each row of cells as one particle range
+  /// 1: cells of (1 + skin) 2h, 3^D visited; 2: half that, 5^D visited; 0: by dimension (cells_per_support_for)
+  int cells_per_support = 0;
+  bool row_ranges = true;           ///< neighbour loops take each row of cells as one particle range
   bool wall_no_tension = true;      ///< Adami walls: extrapolated fluid pressure floored at p_background
   int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n)
   int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
@@ -64,6 +65,10 @@ struct Numerics {
   }
 };
 
+
+/// The cells per support a solver uses: the requested 1 or 2, or for 0 ("auto") 2 in 3D and 1 in 2D. On the H100
+/// two cells per support cut SPHERIC's step by 14 % (25 % with row ranges) but slowed the 2D collapse (docs/performance.md).
+inline int cells_per_support_for(int requested, int dim) { return requested != 0 ? requested : (dim == 3 ? 2 : 1); }
 
 /// Raised when the state becomes unphysical (NaN, particle out of the domain, dt collapse).
 class NumericalError : public std::runtime_error {
@@ -168,7 +173,8 @@ class FluidSolver {
     if (particles.size() >= (1u << 29)) throw std::invalid_argument("more than 2^29 particles");
     model_.eta2 = real(0.01) * model_.h * model_.h;
     const real cell = real(2) * model_.h * real(1.0 + num_.cell_skin);
-    grid_ = make_cell_grid<D, real>(domain.lo, domain.hi, domain.periodic, cell, num_.cells_per_support,
+    grid_ = make_cell_grid<D, real>(domain.lo, domain.hi, domain.periodic, cell,
+                                    cells_per_support_for(num_.cells_per_support, D),
                                     num_.row_ranges);
     store_.upload(particles);
     nb_.configure(grid_, model_.h, num_.cell_skin, num_.rebuild_every_step);

@@ -59,7 +59,8 @@ class GranularSolver {
     if (kTwoPhase && (particles.vel_s.size() != particles.size() || particles.solid_volume.size() != particles.size()))
       throw std::invalid_argument("two-phase scene without solid velocity / solid volume on every particle");
     const real cell = real(2) * m_.h * real(1.0 + num_.cell_skin);
-    grid_ = make_cell_grid<D, real>(domain.lo, domain.hi, domain.periodic, cell, num_.cells_per_support,
+    grid_ = make_cell_grid<D, real>(domain.lo, domain.hi, domain.periodic, cell,
+                                    cells_per_support_for(num_.cells_per_support, D),
                                     num_.row_ranges);
     HostParticles<D> p = particles;
     if (!kTwoPhase) p.vel_s.clear();

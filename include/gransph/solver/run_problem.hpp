@@ -41,8 +41,10 @@ inline std::string hms(double s) {
 
 /// Applies the parameters recorded in a checkpoint (flat JSON, one "name": value per line) on resume: parameters
 /// left at their default take the checkpoint's value; one set explicitly to a different value is an error, except
-/// the run-control ones (time.end, time.max_steps, output.*), which may change between segments of a run.
-void apply_checkpoint_parameters(ParamSet& params, const std::string& json, const std::string& file);
+/// the run-control ones (time.end, time.max_steps, output.*), which may change between segments of a run, and those
+/// named in `changing` (--resume-changing), which then keep the value given now.
+void apply_checkpoint_parameters(ParamSet& params, const std::string& json, const std::string& file,
+                                 const std::vector<std::string>& changing = {});
 
 /// Fraction-free grid of output times: the first multiple of `interval` strictly after t.
 inline double next_multiple(double t, double interval) {
@@ -63,7 +65,7 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
     const fs::path file = opt.resume_file.empty() ? out / "checkpoint.h5" : fs::path(opt.resume_file);
     ck = std::make_unique<io::Checkpoint>(io::read_checkpoint(file));
     io::check_checkpoint_compatible(*ck, kCheckpointFormatVersion, problem.name(), D, real_type_name());
-    apply_checkpoint_parameters(params, ck->header.extra_json, file.string());
+    apply_checkpoint_parameters(params, ck->header.extra_json, file.string(), opt.resume_changing);
   }
   const auto scene = problem.template build<D>(params);
   const Numerics num = numerics_from(params);
