@@ -10,6 +10,7 @@
 #   collapse validation/device/collapse_runs.sh SERIAL=1 with COLLAPSE_RUNS, COLLAPSE_SHARE s each (runs/ carried back
 #            as $OUT/collapse/runs.tar.gz for the next call).
 #   PARTS="tests bench hold collapse" BUDGET=560 validation/device/call_hold_and_collapse.sh
+# Only a few files come back from a device call: pack $OUT into one tarball afterwards.
 set -uo pipefail
 T0=$(date +%s)
 OUT="${OUT:-/tmp/gransph-call}"
@@ -20,6 +21,7 @@ BENCH_SETS="${BENCH_SETS:-rows}"
 HOLD_DIR="${HOLD_DIR:-runs-hold/deposit-6mm}"
 HOLD_STEPS="${HOLD_STEPS:-1000000}"
 HOLD_SHARE="${HOLD_SHARE:-330}"
+# HOLD_EXTRA: more driver arguments for the hold, e.g. "--resume-changing rheology.nu_max --rheology.nu_max 1"
 COLLAPSE_RUNS="${COLLAPSE_RUNS:-loose}"
 COLLAPSE_SHARE="${COLLAPSE_SHARE:-150}"
 mkdir -p "$OUT" res
@@ -56,7 +58,7 @@ if has hold; then
     log "hold: $HOLD_DIR, $HOLD_STEPS steps (<= $share s)"
     timeout -s INT -k 30 "$share" "$B/problems/column_collapse/gransph_column_collapse" -o "$HOLD_DIR" --resume \
       --time.max_steps "$HOLD_STEPS" --time.end 1e9 --output.frame_interval 2.5 --output.probe_interval 0.05 \
-      --output.checkpoint_interval 10 --output.progress_interval 60 > res/hold.log 2>&1
+      --output.checkpoint_interval 10 --output.progress_interval 60 ${HOLD_EXTRA:-} > res/hold.log 2>&1
     log "hold rc $?: $(grep -E '^(resumed|done|signal|error)' res/hold.log | tr '\n' ' ' | cut -c1-400)"
     t0=$(grep -oE 'resumed from .* at t = [0-9.e+-]+' res/hold.log | grep -oE '[0-9.e+-]+$')
     from=$(awk -v t="${t0:-0}" 'BEGIN { print t - 1e-3 }')  # the printed time is rounded: keep the resume sample
