@@ -277,12 +277,13 @@ if sys.argv[2] == "1" or not rows:
 bpp = rows[-1]["device_bytes_per_particle"]
 free = int(subprocess.run(["nvidia-smi", "--query-gpu=memory.free", "--format=csv,noheader,nounits"],
                           capture_output=True, text=True).stdout.split()[0]) * 2**20
-print(int(math.sqrt(0.85 * free / bpp / 113)))
+# 85 % of the free memory, at most 1000 x 1000 columns (1.1e8 particles: the scene is built on the host, ~1 us each)
+print(min(int(math.sqrt(0.85 * free / bpp / 113)), 1000))
 PY
 )
       log "  largest3d: $cols x $cols columns (~$(( cols * cols * 113 )) particles)"
       # shellcheck disable=SC2086
-      W=1 R=1 NP=1 EST=150 bench largest3d:max static_bed 3 scene.dim=3 $STATIC_BED scene.columns=$cols
+      W=1 R=1 NP=1 EST=100 bench largest3d:max static_bed 3 scene.dim=3 $STATIC_BED scene.columns=$cols
       ;;
     double)
       if [ -z "${BUILD_DOUBLE:-}" ] || ! "$BUILD_DOUBLE/benchmarks/gransph_bench" --list > /dev/null 2>&1; then
