@@ -10,6 +10,10 @@ particles of the last requested time.
 Examples:
     plot_profiles.py runs/loose --times 0 0.5 1 2 4 --out profiles.png
     plot_profiles.py runs/dense --times 0 5 10 33 --dx 0.002 --scatter --out profiles.png
+    plot_profiles.py runs/loose --times 0 0.5 1 2 4 --from-csv --out profiles.png   # the run's profile_t*.csv
+
+--from-csv reads the surface profiles the run itself wrote at measure.profile_times (profile_tT.csv, x and z
+columns, at the exact times) instead of the frames: for runs whose frames were not kept.
 """
 from __future__ import annotations
 
@@ -45,9 +49,13 @@ def main(argv=None):
                         help="overlay phi_s of the granular particles at the last time")
     parser.add_argument("--title", help="figure title (default: run label)")
     parser.add_argument("--dpi", type=int, default=150, help="resolution (default: 150)")
+    parser.add_argument("--from-csv", action="store_true",
+                        help="use the run's profile_tT.csv files (written at measure.profile_times) instead of frames")
     args = parser.parse_args(argv)
     if args.dx <= 0:
         parser.error("--dx must be positive")
+    if args.from_csv:
+        return plot_from_csv(args, parser)
 
     try:
         frames = cio.list_run_frames(args.run)
@@ -86,6 +94,36 @@ def main(argv=None):
     ax.legend(fontsize="small")
     ax.set_title(args.title or f"{cio.run_label(args.run, attributes)}: surface "
                  rf"($\phi_s$ > {threshold:g}, dx = {args.dx:g} m)")
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=args.dpi)
+    plt.close(fig)
+    print(f"wrote {args.out}")
+    return 0
+
+
+def plot_from_csv(args, parser):
+    """The profiles the run wrote itself (profile_tT.csv: a comment line, then x,z)."""
+    import os
+    curves = []
+    for t in args.times:
+        path = os.path.join(args.run, f"profile_t{t:.3f}.csv")
+        try:
+            rows = [ln.split(",") for ln in open(path) if ln.strip() and not ln.startswith("#")][1:]
+        except OSError as e:
+            parser.error(f"{path}: {e.strerror} (the run writes profiles only at measure.profile_times)")
+        curves.append((t, np.array([float(r[0]) for r in rows]), np.array([float(r[1]) for r in rows])))
+    plt = cio.matplotlib_pyplot()
+    fig, ax = plt.subplots(figsize=(8.0, 4.0))
+    for t, x, z in curves:
+        ax.plot(x, z, drawstyle="steps-mid", label=f"t = {t:g} s")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("surface height [m]")
+    ax.set_ylim(bottom=0.0)
+    reach = max([float(x[z > 0].max()) for _, x, z in curves if np.any(z > 0)] + [0.01])
+    ax.set_xlim(0.0, 1.25 * reach)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    ax.set_title(args.title or f"{os.path.basename(os.path.normpath(args.run))}: granular surface (run's profiles)")
     fig.tight_layout()
     fig.savefig(args.out, dpi=args.dpi)
     plt.close(fig)

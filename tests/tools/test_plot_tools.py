@@ -244,6 +244,21 @@ class PlotToolsTest(unittest.TestCase):
         self.assert_png("plot_profiles.py", out, self.loose0, "--times", "0", "1",
                         "--phi-threshold", "0.5", "--dx", "0.002")
 
+    def test_profiles_from_the_runs_csv(self):
+        run = os.path.join(self.tmp, "csvrun")
+        os.makedirs(run, exist_ok=True)
+        for t, top in ((0.0, 0.048), (1.0, 0.03)):
+            with open(os.path.join(run, f"profile_t{t:.3f}.csv"), "w") as f:
+                f.write(f"# granular surface at t = {t:g} s\nx,z\n")
+                for i in range(40):
+                    x = 0.002 + 0.004 * i
+                    f.write(f"{x},{max(0.0, top * (1 - x / 0.12))}\n")
+        out = os.path.join(self.tmp, "profiles_csv.png")
+        self.assert_png("plot_profiles.py", out, run, "--times", "0", "1", "--from-csv")
+        r = self.run_tool("plot_profiles.py", run, "--times", "2", "--from-csv", "--out", out + "x.png")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("profile_t2.000.csv", r.stderr)
+
     def test_bad_input_fails_clearly(self):
         out = os.path.join(self.tmp, "none.png")
         empty = os.path.join(self.tmp, "empty")
