@@ -12,6 +12,16 @@
 
 namespace gransph::kernels {
 
+/// x0 + inc with Kahan compensation: `carry` holds what earlier additions failed to store and receives what this
+/// one fails to (the corrector's updates of x, rho and Phi; in float an increment below half the ulp is lost).
+template <class T>
+GRANSPH_HD inline T compensated_add(const T& x0, const T& inc, T& carry) {
+  const T y = inc - carry;
+  const T x = x0 + y;
+  carry = (x - x0) - y;
+  return x;
+}
+
 template <int D>
 struct Predictor {
   ParticleView<D> p;
@@ -46,13 +56,14 @@ struct Corrector {
   bool evolve_wall_density;
   GRANSPH_HD void operator()(index_t a) const {
     if (p.type[a] == static_cast<std::uint8_t>(ParticleType::wall)) {
-      if (evolve_wall_density) p.rho[a] = rho0[a] + dt * p.drho[a];
+      if (evolve_wall_density) p.rho[a] = compensated_add(rho0[a], dt * p.drho[a], p.rho_carry[a]);
       return;
     }
     const Vec<D, real> v_new = vel0[a] + p.acc[a] * dt;
-    p.pos[a] = grid.wrap(pos0[a] + (vel0[a] + v_new) * (real(0.5) * dt));
+    // Compensated (Kahan) position update: increments below half the ulp of x are kept in pos_carry, not lost.
+    p.pos[a] = grid.wrap(compensated_add(pos0[a], (vel0[a] + v_new) * (real(0.5) * dt), p.pos_carry[a]));
     p.vel[a] = v_new;
-    p.rho[a] = rho0[a] + dt * p.drho[a];
+    p.rho[a] = compensated_add(rho0[a], dt * p.drho[a], p.rho_carry[a]);
   }
 };
 

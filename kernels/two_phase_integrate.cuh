@@ -3,6 +3,7 @@
 /// (model-equations.md §8.6: the explicit drag is unstable at the paper's time step).
 #pragma once
 
+#include "integrate.cuh"
 #include "two_phase_closures.cuh"
 
 namespace gransph::kernels {
@@ -42,7 +43,7 @@ struct GranularStage {
     }
     const Vec<D, real> uf0 = vel0[a];
     Vec<D, real> uf = uf0 + p.acc[a] * dt;
-    const real rho_new = rho0[a] + dt * p.drho[a];
+    const real rho_new = stage == 0 ? rho0[a] + dt * p.drho[a] : compensated_add(rho0[a], dt * p.drho[a], p.rho_carry[a]);
     if constexpr (TwoPhase) {
       const Vec<D, real> us0 = vel_s0[a];
       Vec<D, real> us = us0 + g.acc_s[a] * dt;
@@ -77,8 +78,11 @@ struct GranularStage {
       }
       p.solid_volume[a] = Phi;
     }
-    const Vec<D, real> upos = stage == 0 ? uf0 : (uf0 + uf) * real(0.5);
-    p.pos[a] = grid.wrap(pos0[a] + upos * dt);
+    if (stage == 0) {
+      p.pos[a] = grid.wrap(pos0[a] + uf0 * dt);
+    } else {  // compensated (Kahan), as Phi: increments below half the ulp of x are kept in pos_carry, not lost
+      p.pos[a] = grid.wrap(compensated_add(pos0[a], (uf0 + uf) * (real(0.5) * dt), p.pos_carry[a]));
+    }
     p.vel[a] = uf;
     p.rho[a] = rho_new;
   }

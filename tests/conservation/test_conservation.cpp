@@ -89,6 +89,7 @@ TEST(Conservation, RestartIsBitIdentical) {
   FrameFields<2> f;
   f.p = a.snapshot();
   make_field_views(f);
+  add_checkpoint_field_views(f);  // the Kahan carries, as the driver writes them
   // The neighbour lists are kept between steps (skin check), so the checkpoint carries their reference positions.
   const auto ref = a.neighbour_reference();
   f.views.push_back(io::make_field("neighbour_reference_position", &ref[0][0], ref.size(), 2, "m"));

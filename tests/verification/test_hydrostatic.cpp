@@ -154,3 +154,30 @@ TEST(Hydrostatic, WallsAboveTheSurfaceDoNotPull) {
   EXPECT_GE(min_wall_p[1], 0.0);
   EXPECT_LT(err[1], 0.02);
 }
+
+// Float round-off of the state updates: a step u dt below half the ulp of x (6e-8 m for x in [0.5, 1) m) or dt drho
+// below half the ulp of rho (6e-5 kg/m^3) is lost, so in float the slow flow of a tank at rest stands still in x while
+// its density random-walks, and the spurious motion grew with the distance from the origin and as dt fell (before the
+// compensated updates, at 1 s: kinetic energy 8e-6 at the origin with dt 1e-4 s, 6e-3 J/m 2 m away with dt 1e-5 s).
+// With the Kahan carries (HostParticles::pos_carry, rho_carry) it is the same for any offset and step.
+TEST(Hydrostatic, SpuriousMotionIndependentOfOffsetAndTimeStep) {
+  double ke[2] = {0, 0};
+  const double shift[2] = {0.0, 2.0}, dts[2] = {1e-4, 1e-5};
+  for (int k = 0; k < 2; ++k) {
+    HydrostaticConfig c;
+    c.particles_deep = 16;
+    auto s = build_hydrostatic<2>(c);
+    for (auto& x : s.particles.pos) x[0] += real(shift[k]);
+    s.domain.lo[0] += real(shift[k]);
+    s.domain.hi[0] += real(shift[k]);
+    Numerics n;
+    n.fixed_dt = dts[k];
+    FluidSolver<FluidFeatures<2>> solver(s.particles, s.domain, s.model, n);
+    while (solver.time() < 0.4) solver.step();
+    ke[k] = solver.diagnostics().kinetic_energy;
+    std::printf("tank shifted by %.0f m, dt %.0e s: %llu steps, kinetic energy %.4g J/m\n", shift[k], dts[k],
+                static_cast<unsigned long long>(solver.steps()), ke[k]);
+  }
+  EXPECT_LT(ke[1], 1.5 * ke[0]);
+  EXPECT_GT(ke[1], ke[0] / 1.5);
+}

@@ -77,6 +77,10 @@ void add_checkpoint_field_views(FrameFields<D>& f) {
   if (p.solid_carry.size() == p.size())
     f.views.push_back(
         io::make_field("solid_volume_carry", p.solid_carry.data(), p.size(), 1, D == 2 ? "m^2" : "m^3"));
+  if (p.pos_carry.size() == p.size() && p.size() > 0)
+    f.views.push_back(io::make_field("position_carry", &p.pos_carry[0][0], p.size(), D, "m"));
+  if (p.rho_carry.size() == p.size())
+    f.views.push_back(io::make_field("density_carry", p.rho_carry.data(), p.size(), 1, "kg/m^3"));
 }
 
 /// Rebuilds a particle set from a checkpoint (the fields make_field_views and add_checkpoint_field_views write).
@@ -95,6 +99,8 @@ HostParticles<D> particles_from_checkpoint(const io::Checkpoint& c) {
   if (c.has_field("solid_velocity")) vecs("solid_velocity", p.vel_s);
   if (c.has_field("solid_volume")) p.solid_volume = c.field("solid_volume").to_vector<real>();
   if (c.has_field("solid_volume_carry")) p.solid_carry = c.field("solid_volume_carry").to_vector<real>();
+  if (c.has_field("position_carry")) vecs("position_carry", p.pos_carry);
+  if (c.has_field("density_carry")) p.rho_carry = c.field("density_carry").to_vector<real>();
   return p;
 }
 

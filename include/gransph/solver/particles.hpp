@@ -39,6 +39,13 @@ struct HostParticles {
   /// the increments of a slowly settling bed are that small: without it the static bed lost 3.6e-3 of its grains in
   /// 10^6 steps.
   std::vector<real> solid_carry;
+  /// Compensation of the position updates (Kahan), as solid_carry: in float a step u dt below half the ulp of x is
+  /// lost (6e-8 m at x in [0.5, 1) m; u dt = 1e-8 m at 1 mm/s and dt 1e-5 s), and the slow flow then stands still in
+  /// x while its density and velocity evolve: spurious motion that grows as dt falls. Empty = zeros.
+  std::vector<Vec<D, real>> pos_carry;
+  /// The same for the density (rho ~ 1000 kg/m^3 has an ulp of 6e-5 in float, and dt drho is a few ulp at
+  /// dt = 1e-5 s: its rounding is a random walk of the pressure). Empty = zeros.
+  std::vector<real> rho_carry;
 
   std::size_t size() const { return pos.size(); }
   /// Appends one particle; ids are assigned in order.
@@ -70,6 +77,8 @@ struct ParticleView {
   Vec<D, real>* vel_s;      ///< solid velocity (granular scenes)
   real* solid_volume;       ///< Phi (two-phase scenes)
   real* solid_carry;        ///< Kahan compensation of Phi (two-phase scenes)
+  Vec<D, real>* pos_carry;  ///< Kahan compensation of the positions (HostParticles::pos_carry)
+  real* rho_carry;          ///< Kahan compensation of the density (HostParticles::rho_carry)
 };
 
 /// Device storage of one scene's particles. `Feat` decides which fields exist.
@@ -94,6 +103,18 @@ class ParticleStore {
     pos0.resize(n_);
     vel0.resize(n_);
     rho0.resize(n_);
+    if (h.pos_carry.size() == h.size()) {
+      pos_carry.upload(h.pos_carry);
+    } else {
+      pos_carry.resize(n_);
+      fill(pos_carry, Vec<D, real>::zero());
+    }
+    if (h.rho_carry.size() == h.size()) {
+      rho_carry.upload(h.rho_carry);
+    } else {
+      rho_carry.resize(n_);
+      fill(rho_carry, real(0));
+    }
     fill(acc, Vec<D, real>::zero());
     fill(drho, real(0));
     fill(vel_ghost, Vec<D, real>::zero());
@@ -123,6 +144,8 @@ class ParticleStore {
     h.pressure = pressure.download();
     h.type = type.download();
     h.id = id.download();
+    h.pos_carry = pos_carry.download();
+    h.rho_carry = rho_carry.download();
     if constexpr (Feat::has_solid) h.vel_s = vel_s.download();
     if constexpr (Feat::two_phase) {
       h.solid_volume = solid_volume.download();
@@ -147,6 +170,8 @@ class ParticleStore {
     v.vel_s = vel_s.data();
     v.solid_volume = solid_volume.data();
     v.solid_carry = solid_carry.data();
+    v.pos_carry = pos_carry.data();
+    v.rho_carry = rho_carry.data();
     return v;
   }
 
@@ -161,6 +186,8 @@ class ParticleStore {
     reorder_field(type, tmp_u8_, perm);
     reorder_field(id, tmp_idx_, perm);
     reorder_field(vel_ghost, tmp_vec_, perm);
+    reorder_field(pos_carry, tmp_vec_, perm);
+    reorder_field(rho_carry, tmp_real_, perm);
     if constexpr (Feat::has_solid) reorder_field(vel_s, tmp_vec_, perm);
     if constexpr (Feat::two_phase) {
       reorder_field(solid_volume, tmp_real_, perm);
@@ -172,12 +199,12 @@ class ParticleStore {
 
   /// Bytes of device memory held by the particle fields (for the scaling benchmarks).
   std::size_t device_bytes() const {
-    return pos.size() * sizeof(Vec<D, real>) * 5 + rho.size() * sizeof(real) * 5 + type.size() +
+    return pos.size() * sizeof(Vec<D, real>) * 6 + rho.size() * sizeof(real) * 6 + type.size() +
            id.size() * sizeof(index_t) + vel_s.size() * sizeof(Vec<D, real>) * 2 + solid_volume.size() * sizeof(real) * 3;
   }
 
-  DeviceBuffer<Vec<D, real>> pos, vel, acc, vel_ghost, pos0, vel0;
-  DeviceBuffer<real> rho, mass, pressure, drho, rho0;
+  DeviceBuffer<Vec<D, real>> pos, vel, acc, vel_ghost, pos0, vel0, pos_carry;
+  DeviceBuffer<real> rho, mass, pressure, drho, rho0, rho_carry;
   DeviceBuffer<std::uint8_t> type;
   DeviceBuffer<index_t> id;
   DeviceBuffer<Vec<D, real>> vel_s, vel_s0;        // allocated only when Feat::has_solid
