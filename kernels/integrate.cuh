@@ -13,7 +13,8 @@
 namespace gransph::kernels {
 
 /// x0 + inc with Kahan compensation: `carry` holds what earlier additions failed to store and receives what this
-/// one fails to (the corrector's updates of x, rho and Phi; in float an increment below half the ulp is lost).
+/// one fails to (the correctors' updates of x, rho and, two-phase, Phi; in float an increment below half the ulp
+/// is lost).
 template <class T>
 GRANSPH_HD inline T compensated_add(const T& x0, const T& inc, T& carry) {
   const T y = inc - carry;

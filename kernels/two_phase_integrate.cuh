@@ -63,14 +63,7 @@ struct GranularStage {
       // The corrector's update is compensated (Kahan, HostParticles::solid_carry): increments below half of Phi's ulp
       // would otherwise be lost, and lost one-sidedly where a pair's Phi differ a lot.
       const real inc = dt * g.dsolid[a];
-      real Phi;
-      if (stage == 1) {
-        const real y = inc - p.solid_carry[a];
-        Phi = solid0[a] + y;
-        p.solid_carry[a] = (Phi - solid0[a]) - y;
-      } else {
-        Phi = solid0[a] + inc;
-      }
+      real Phi = stage == 1 ? compensated_add(solid0[a], inc, p.solid_carry[a]) : solid0[a] + inc;
       const real Phi_max = m.phi_max * p.mass[a] / rho_new;
       if (Phi > Phi_max) {
         Phi = Phi_max;

@@ -103,18 +103,8 @@ class ParticleStore {
     pos0.resize(n_);
     vel0.resize(n_);
     rho0.resize(n_);
-    if (h.pos_carry.size() == h.size()) {
-      pos_carry.upload(h.pos_carry);
-    } else {
-      pos_carry.resize(n_);
-      fill(pos_carry, Vec<D, real>::zero());
-    }
-    if (h.rho_carry.size() == h.size()) {
-      rho_carry.upload(h.rho_carry);
-    } else {
-      rho_carry.resize(n_);
-      fill(rho_carry, real(0));
-    }
+    upload_or_zero(pos_carry, h.pos_carry, Vec<D, real>::zero());
+    upload_or_zero(rho_carry, h.rho_carry, real(0));
     fill(acc, Vec<D, real>::zero());
     fill(drho, real(0));
     fill(vel_ghost, Vec<D, real>::zero());
@@ -125,12 +115,7 @@ class ParticleStore {
     if constexpr (Feat::two_phase) {
       solid_volume.upload(h.solid_volume);
       solid_volume0.resize(n_);
-      if (h.solid_carry.size() == h.size()) {
-        solid_carry.upload(h.solid_carry);
-      } else {
-        solid_carry.resize(n_);
-        fill(solid_carry, real(0));
-      }
+      upload_or_zero(solid_carry, h.solid_carry, real(0));
     }
   }
 
@@ -197,12 +182,6 @@ class ParticleStore {
 
   index_t size() const { return n_; }
 
-  /// Bytes of device memory held by the particle fields (for the scaling benchmarks).
-  std::size_t device_bytes() const {
-    return pos.size() * sizeof(Vec<D, real>) * 6 + rho.size() * sizeof(real) * 6 + type.size() +
-           id.size() * sizeof(index_t) + vel_s.size() * sizeof(Vec<D, real>) * 2 + solid_volume.size() * sizeof(real) * 3;
-  }
-
   DeviceBuffer<Vec<D, real>> pos, vel, acc, vel_ghost, pos0, vel0, pos_carry;
   DeviceBuffer<real> rho, mass, pressure, drho, rho0, rho_carry;
   DeviceBuffer<std::uint8_t> type;
@@ -211,6 +190,16 @@ class ParticleStore {
   DeviceBuffer<real> solid_volume, solid_volume0, solid_carry;  // allocated only when Feat::two_phase
 
  private:
+  /// A field that may be absent on the host (an older checkpoint, a fresh scene): uploaded, or n_ zeros.
+  template <class T>
+  void upload_or_zero(DeviceBuffer<T>& f, const std::vector<T>& host, const T& zero) {
+    if (host.size() == std::size_t(n_)) {
+      f.upload(host);
+    } else {
+      f.resize(n_);
+      fill(f, zero);
+    }
+  }
   template <class T>
   void reorder_field(DeviceBuffer<T>& f, DeviceBuffer<T>& tmp, const index_t* perm) {
     if (!f.allocated()) return;
