@@ -77,23 +77,39 @@ def main(argv=None):
     except (cio.RunError, OSError, ValueError, KeyError) as e:
         parser.error(str(e))
 
-    plt = cio.matplotlib_pyplot()
-    fig, ax = plt.subplots(figsize=(8.0, 4.0))
+    scatter = None
     if args.scatter:
         x, z, phi = cio.granular_points(data[-1], threshold)
+        scatter = (x, z, phi, rf"$\phi_s$ at t = {data[-1]['time']:.3g} s")
+    curves = [(f"t = {t:g} s (frame t = {frame['time']:.4g} s)", xc, h)
+              for t, frame, (xc, h) in zip(args.times, data, profiles)]
+    left = min([0.0] + [float(np.nanmin(xc)) - args.dx for xc, _ in profiles if xc.size])
+    title = args.title or (f"{cio.run_label(args.run, attributes)}: surface "
+                           rf"($\phi_s$ > {threshold:g}, dx = {args.dx:g} m)")
+    return save_figure(args, curves, title, (left, None), scatter)
+
+
+def save_figure(args, curves, title, xlim, scatter=None):
+    """One figure of surface profiles: curves are (label, x, z); xlim (left, right or None); scatter (x, z, phi,
+    colour-bar label) or None."""
+    plt = cio.matplotlib_pyplot()
+    fig, ax = plt.subplots(figsize=(8.0, 4.0))
+    if scatter is not None:
+        x, z, phi, label = scatter
         points = ax.scatter(x, z, c=phi, s=2, cmap="viridis", zorder=1)
-        fig.colorbar(points, ax=ax, label=rf"$\phi_s$ at t = {data[-1]['time']:.3g} s")
-    for t, frame, (xc, h) in zip(args.times, data, profiles):
-        ax.plot(xc, h, drawstyle="steps-mid", zorder=2,
-                label=f"t = {t:g} s (frame t = {frame['time']:.4g} s)")
+        fig.colorbar(points, ax=ax, label=label)
+    for label, x, z in curves:
+        ax.plot(x, z, drawstyle="steps-mid", zorder=2, label=label)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("surface height [m]")
     ax.set_ylim(bottom=0.0)
-    ax.set_xlim(left=min([0.0] + [float(np.nanmin(xc)) - args.dx for xc, _ in profiles if xc.size]))
+    if xlim[1] is None:
+        ax.set_xlim(left=xlim[0])
+    else:
+        ax.set_xlim(*xlim)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
-    ax.set_title(args.title or f"{cio.run_label(args.run, attributes)}: surface "
-                 rf"($\phi_s$ > {threshold:g}, dx = {args.dx:g} m)")
+    ax.set_title(title)
     fig.tight_layout()
     fig.savefig(args.out, dpi=args.dpi)
     plt.close(fig)
@@ -111,24 +127,10 @@ def plot_from_csv(args, parser):
             rows = [ln.split(",") for ln in open(path) if ln.strip() and not ln.startswith("#")][1:]
         except OSError as e:
             parser.error(f"{path}: {e.strerror} (the run writes profiles only at measure.profile_times)")
-        curves.append((t, np.array([float(r[0]) for r in rows]), np.array([float(r[1]) for r in rows])))
-    plt = cio.matplotlib_pyplot()
-    fig, ax = plt.subplots(figsize=(8.0, 4.0))
-    for t, x, z in curves:
-        ax.plot(x, z, drawstyle="steps-mid", label=f"t = {t:g} s")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("surface height [m]")
-    ax.set_ylim(bottom=0.0)
+        curves.append((f"t = {t:g} s", np.array([float(r[0]) for r in rows]), np.array([float(r[1]) for r in rows])))
     reach = max([float(x[z > 0].max()) for _, x, z in curves if np.any(z > 0)] + [0.01])
-    ax.set_xlim(0.0, 1.25 * reach)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small")
-    ax.set_title(args.title or f"{os.path.basename(os.path.normpath(args.run))}: granular surface (run's profiles)")
-    fig.tight_layout()
-    fig.savefig(args.out, dpi=args.dpi)
-    plt.close(fig)
-    print(f"wrote {args.out}")
-    return 0
+    title = args.title or f"{os.path.basename(os.path.normpath(args.run))}: granular surface (run's profiles)"
+    return save_figure(args, curves, title, (0.0, 1.25 * reach))
 
 
 if __name__ == "__main__":
