@@ -70,8 +70,8 @@ if has hold; then
       > res/hold-frames.txt 2>&1
     tail -6 res/hold-frames.txt | tee -a "$OUT/summary.txt"
     # everything but the frames (the last kept); the next call can hold on from the checkpoint
-    last=$(ls "$HOLD_DIR"/frames_*.h5 2>/dev/null | tail -1)
-    { find "$HOLD_DIR" -type f ! -name 'frames_*'; [ -n "$last" ] && echo "$last"; } > res/hold-list.txt
+    . validation/device/run_files.sh
+    run_files "$HOLD_DIR" > res/hold-list.txt
     tar czf "$OUT/hold.tar.gz" -T res/hold-list.txt
     cp res/hold* "$OUT/" 2>/dev/null
   else

@@ -68,13 +68,8 @@ for r in long-static-gpu long-deposit-gpu; do
 done
 # Everything but the frames (the last kept) comes back in one tarball; the frames stay on the machine, so a later
 # call on the warm machine can continue with RESUME=1.
-: > res/tar-list.txt
-for r in long-static-gpu long-deposit-gpu; do
-  [ -d runs/$r ] || continue
-  last=$(ls runs/$r/frames_*.h5 2>/dev/null | tail -1)
-  find runs/$r -type f ! -name 'frames_*' >> res/tar-list.txt
-  [ -n "$last" ] && echo "$last" >> res/tar-list.txt
-done
+. validation/device/run_files.sh
+run_files runs/long-static-gpu runs/long-deposit-gpu > res/tar-list.txt
 find res -type f >> res/tar-list.txt
 tar czf "$OUT/runs.tar.gz" -T res/tar-list.txt 2>/dev/null
 log "done in $(now) s"

@@ -58,9 +58,9 @@ for spec in $RUNS; do
 done
 tail -3 res/plot.log
 # For the next call: checkpoints, series, profiles, logs; of the frames only the index and the last one.
-: > res/skip.txt
-for d in runs/*/; do find "$d" -name 'frames_*.h5' | sort | head -n -1 >> res/skip.txt; done  # all but each run's last
-tar czf "$OUT/runs.tar.gz" --exclude-from=res/skip.txt runs
+. validation/device/run_files.sh
+run_files runs/*/ > res/run-files.txt
+tar czf "$OUT/runs.tar.gz" -T res/run-files.txt
 tar czf "$OUT/res.tar.gz" res
 cp res/summary.txt res/point_A.png res/front.png "$OUT/" 2>/dev/null
 log "collapse runs done"
