@@ -171,14 +171,15 @@ struct GranularStrain {
     }
     g.eta_s[a] = m.rho_s * nu_s;
     // p_s depends on the shear rate (collisional part (3.17), and the dilatancy factor of (3.16) through I_d^c2), so
-    // it acts like a viscosity |dp_s/dgammadot| / rho_s, which the explicit step must resolve: ~1 m^2/s near jamming
-    // in the dense column, and large just above the dilatancy floor because d(I_d^c2)/dgammadot ~ gammadot^(c2-1).
+    // it acts like a viscosity |dp_s/dgammadot| / rho_s, which the explicit step must resolve. The dilatancy factor's
+    // tangent slope (by a finite difference) counts only with m.dilatancy_in_dt: it diverges as gammadot^(c2-1) just
+    // above the dilatancy floor (~1 m^2/s in the dense column) without governing stability (docs/numerics.md).
     real dps = 0;
     if (phi > m.phi_tiny) {
       const real pack = closures::collisional_packing_factor(phi, m.collisional);
       dps = pack * (eta_fluid + real(2) * m.collisional.c4 * m.rho_s * m.d_s * m.d_s * gd);
       if constexpr (Dilatancy) {
-        if (m.dilatancy.c1K > real(0) && gd > m.dilatancy.gammadot_floor) {
+        if (m.dilatancy_in_dt && m.dilatancy.c1K > real(0) && gd > m.dilatancy.gammadot_floor) {
           const real dg = real(0.01) * gd;
           const auto s1 = closures::solid_pressure(phi, gd + dg, eta_fluid, m.rho_s, m.d_s, m.frictional, m.dilatancy,
                                                    m.collisional, true, m.pressure_iterations, real(1e-6));

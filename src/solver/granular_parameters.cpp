@@ -30,6 +30,10 @@ void declare_granular_parameters(ParamSet& p, const GranularMaterial& d, bool wi
   p.add_real("dilatancy.phi_c0", d.phi_c0, "-", "critical fraction at I_m = 0 (3.12)", 0.0, 0.95);
   p.add_real("dilatancy.shear_rate_floor", d.gammadot_floor, "1/s",
              "below this 2||S_s|| the dilatancy term is off (noise floor; see docs/model.md)", 0.0);
+  p.add_bool("dilatancy.in_time_step", d.dilatancy_in_dt,
+             "count the tangent slope dp_s/dgammadot of the dilatancy factor I_d^c2 in the viscous time-step limit "
+             "(it grows as gammadot^(c2-1) at small shear rates and set dt to 9e-7 s in the dense column at 2 mm; "
+             "without it the dense column evolves the same at a 5-14x larger step: docs/numerics.md)");
   p.add_real("collisional.c3", d.c3, "-", "c3 of (3.17)", 0.0, 10.0);
   p.add_real("collisional.c4", d.c4, "-", "c4 of (3.17)-(3.18), weight of the inertial term", 0.0, 10.0);
   p.add_real("collisional.phi0", d.phi0, "-", "jamming fraction phi_0 of (3.17)", 0.0, 0.95);
@@ -86,6 +90,7 @@ GranularMaterial granular_material_from(const ParamSet& p, bool with_fluid) {
   m.c2 = p.real("dilatancy.c2");
   m.phi_c0 = p.real("dilatancy.phi_c0");
   m.gammadot_floor = p.real("dilatancy.shear_rate_floor");
+  m.dilatancy_in_dt = p.boolean("dilatancy.in_time_step");
   m.c3 = p.real("collisional.c3");
   m.c4 = p.real("collisional.c4");
   m.phi0 = p.real("collisional.phi0");

@@ -16,13 +16,16 @@ using Solver = GranularSolver<Features<2, Phases::two_phase, true, true>>;
 
 struct CollapseRun {
   double front0 = 0, front = 0, max_speed_before_gate = 0, p_max = -1e30, p_min = 1e30, min_wall_p = 1e30;
+  double height = 0, solid_ke = 0;
+  std::uint64_t steps = 0;
 };
 
 CollapseRun run_case(const std::string& which, double c1K, double t_end, double gate_time = 0,
-                     Numerics n = Numerics{}) {
+                     Numerics n = Numerics{}, bool dilatancy_in_dt = false) {
   auto c = ColumnCollapseConfig::paper(which);
   c.dp = 6e-3;
   c.material.c1K = c1K;
+  c.material.dilatancy_in_dt = dilatancy_in_dt;
   c.gate_open_time = gate_time;
   auto built = build_column_collapse(c);
   Solver s(built.scene.particles, built.scene.domain, built.scene.model, n);
@@ -49,6 +52,9 @@ CollapseRun run_case(const std::string& which, double c1K, double t_end, double 
   s.refresh();
   const auto snap = s.snapshot();
   r.front = collapse_front(snap, s.solid_fraction(), 0.3);
+  r.height = collapse_height(snap, s.solid_fraction(), 0.3, 0.01);
+  r.solid_ke = s.diagnostics().kinetic_solid;
+  r.steps = s.steps();
   for (std::size_t i = 0; i < snap.size(); ++i)
     if (snap.type[i] == static_cast<std::uint8_t>(ParticleType::wall))
       r.min_wall_p = std::min(r.min_wall_p, double(snap.pressure[i]));
@@ -82,3 +88,21 @@ TEST(ColumnCollapse, DensePorePressureFallsAndItsFrontIsSlower) {
   EXPECT_GT(loose.front - loose.front0, dense.front - dense.front0);
 }
 
+
+// The tangent slope dp_s/dgammadot of the dilatancy factor I_d^c2 grows as gammadot^(c2 - 1) at small shear rates;
+// counted in the viscous dt limit it made the dense column's step 12x smaller at 4 mm (9e-7 s at 2 mm) without
+// changing its evolution (docs/numerics.md). Off by default: the step is then several times larger and the column
+// does the same.
+TEST(ColumnCollapse, DenseStepIsNotSetByTheDilatancySlope) {
+  const CollapseRun with = run_case("dense", 2.5, 0.02, 0, Numerics{}, true);
+  const CollapseRun without = run_case("dense", 2.5, 0.02);
+  std::printf("steps with the dilatancy slope in dt %llu, without %llu; height %.5f / %.5f m, solid KE %.3g / %.3g J/m\n",
+              (unsigned long long)with.steps, (unsigned long long)without.steps, with.height, without.height,
+              with.solid_ke, without.solid_ke);
+  EXPECT_GT(with.steps, 4 * without.steps);
+  EXPECT_NEAR(without.front, with.front, 5e-4);
+  EXPECT_NEAR(without.height, with.height, 5e-4);
+  EXPECT_NEAR(without.solid_ke, with.solid_ke, 0.1 * with.solid_ke);
+  EXPECT_LT(without.p_min, -50.0);
+  EXPECT_NEAR(without.p_min, with.p_min, 0.25 * std::fabs(with.p_min));
+}

@@ -22,6 +22,10 @@ struct GranularModel {
   closures::ViscosityRegularisation<real> visc;    ///< (2.5) floor and cap
   closures::SmagorinskyParams<real> smagorinsky;   ///< (5.13), both phases; Cs = 0: laminar
   int pressure_iterations;  ///< fixed-point iterations of p_s <-> phi_c(K(p_s)); 0: one evaluation
+  /// Count the tangent slope d p_s / d gammadot of the dilatancy factor I_d^c2 (3.16) in the viscous dt limit
+  /// (dilatancy.in_time_step; off by default: it diverges as gammadot^(c2-1) at small shear rates, and the dense
+  /// column evolves the same without it, docs/numerics.md). The collisional slope always counts.
+  bool dilatancy_in_dt;
   /// Solid viscosity solved by backward Euler after the explicit step (kernels/two_phase_implicit_viscosity.cuh)
   /// instead of explicitly in the rates: nu_s then no longer limits dt, so nu_max can be large (two-phase only).
   bool implicit_viscosity;
