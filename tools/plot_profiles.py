@@ -119,7 +119,6 @@ def save_figure(args, curves, title, xlim, scatter=None):
 
 def plot_from_csv(args, parser):
     """The profiles the run wrote itself (profile_tT.csv: a comment line, then x,z)."""
-    import os
     curves = []
     for t in args.times:
         path = os.path.join(args.run, f"profile_t{t:.3f}.csv")
