@@ -173,11 +173,14 @@ struct GranularStrain {
     // p_s depends on the shear rate (collisional part (3.17), and the dilatancy factor of (3.16) through I_d^c2), so
     // it acts like a viscosity |dp_s/dgammadot| / rho_s, which the explicit step must resolve. The dilatancy factor's
     // tangent slope (by a finite difference) counts only with m.dilatancy_in_dt: it diverges as gammadot^(c2-1) just
-    // above the dilatancy floor (~1 m^2/s in the dense column) without governing stability (docs/numerics.md).
+    // above the dilatancy floor (~1 m^2/s in the dense column) without governing stability (docs/numerics.md). The
+    // collisional slope counts unless m.collisional_in_dt is off.
     real dps = 0;
     if (phi > m.phi_tiny) {
-      const real pack = closures::collisional_packing_factor(phi, m.collisional);
-      dps = pack * (eta_fluid + real(2) * m.collisional.c4 * m.rho_s * m.d_s * m.d_s * gd);
+      if (m.collisional_in_dt) {
+        const real pack = closures::collisional_packing_factor(phi, m.collisional);
+        dps = pack * (eta_fluid + real(2) * m.collisional.c4 * m.rho_s * m.d_s * m.d_s * gd);
+      }
       if constexpr (Dilatancy) {
         if (m.dilatancy_in_dt && m.dilatancy.c1K > real(0) && gd > m.dilatancy.gammadot_floor) {
           const real dg = real(0.01) * gd;

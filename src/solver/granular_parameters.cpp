@@ -39,6 +39,9 @@ void declare_granular_parameters(ParamSet& p, const GranularMaterial& d, bool wi
   p.add_real("collisional.phi0", d.phi0, "-", "jamming fraction phi_0 of (3.17)", 0.0, 0.95);
   p.add_real("collisional.gap_floor", d.gap_floor, "-",
              "floor of phi_0 - phi_s in (3.17): caps the collisional pressure near jamming (sedFoam: 1e-3)", 1e-6, 0.5);
+  p.add_bool("collisional.in_time_step", d.collisional_in_dt,
+             "count the slope dp_s^c/dgammadot of the collisional pressure (3.17) in the viscous time-step limit "
+             "(near phi_0 it sets the bed-load step, dt ~ dp^2: docs/numerics.md)");
   p.add_real("friction.angle", std::atan(d.mu1) * 180 / kPi, "deg", "internal friction angle: mu1 = tan(angle)", 0.0,
              89.0);
   p.add_real("friction.mu2", d.mu2, "-", "friction coefficient at large I_m, mu2 of (3.19)", 0.0, 10.0);
@@ -95,6 +98,7 @@ GranularMaterial granular_material_from(const ParamSet& p, bool with_fluid) {
   m.c4 = p.real("collisional.c4");
   m.phi0 = p.real("collisional.phi0");
   m.gap_floor = p.real("collisional.gap_floor");
+  m.collisional_in_dt = p.boolean("collisional.in_time_step");
   m.mu1 = std::tan(p.real("friction.angle") * kPi / 180);
   m.mu2 = p.real("friction.mu2");
   m.sqrt_I0 = p.real("friction.sqrt_I0");

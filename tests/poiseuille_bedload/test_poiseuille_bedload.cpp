@@ -256,6 +256,40 @@ TEST(PoiseuilleBedload, CoarseRunApproachesAnalyticProfile) {
   if (!HasFailure()) fs::remove_all(d);
 }
 
+// collisional.in_time_step (issue 4): with both viscosities implicit, the slope dp_s^c/dgammadot of the collisional
+// pressure (3.17), ~0.033 m^2/s where phi_s nears phi_0 at the bed's bottom, sets dt ~ dp^2 (1.9e-5 s at 1.5 mm). Off,
+// the step is the acoustic one, 0.25 h / c0 (5.6e-5 s), and the fluid-layer error after 0.02 s is the same to 1e-3
+// (0.02421 / 0.02428 here; at 1 mm over 0.2 s 0.07446 / 0.07447).
+TEST(PoiseuilleBedload, CollisionalSlopeOffGivesTheAcousticStep) {
+  const fs::path a = scratch("slope_on"), b = scratch("slope_off");
+  const std::string common = "--scene.case pmma --scene.dp 1.5e-3 --scene.columns 10 --scene.init analytic "
+                             "--rheology.viscous_scheme implicit --rheology.nu_max 10 --fluid.viscous_scheme implicit "
+                             "--output.frame_interval 0 --output.progress_interval 1000 --time.end 0.02 "
+                             "--measure.profile_interval 0.01";
+  ASSERT_EQ(run_bin(common, a, "run.log"), 0) << slurp(a / "run.log");
+  ASSERT_EQ(run_bin(common + " --collisional.in_time_step false", b, "run.log"), 0) << slurp(b / "run.log");
+  const auto ca = io::read_checkpoint(a / "checkpoint.h5"), cb = io::read_checkpoint(b / "checkpoint.h5");
+  const double h = 1.5 * 1.5e-3, c0 = 10.0;
+  std::printf("dt with the collisional slope %.4g s (%llu steps), without %.4g s (%llu steps); 0.25 h / c0 = %.4g s\n",
+              ca.header.dt, static_cast<unsigned long long>(ca.header.step), cb.header.dt,
+              static_cast<unsigned long long>(cb.header.step), 0.25 * h / c0);
+  EXPECT_NEAR(cb.header.dt, 0.25 * h / c0, 0.02 * 0.25 * h / c0) << "without the slope the step is the acoustic one";
+  EXPECT_GT(cb.header.dt, 2.5 * ca.header.dt) << "the slope no longer limits the step";
+  auto ha = read_series(a / "history.csv"), hb = read_series(b / "history.csv");
+  ASSERT_EQ(ha["time"].size(), hb["time"].size());
+  std::printf("fluid-layer error %.5f / %.5f, bed u_s error %.4f / %.4f, max u_f %.5g / %.5g m/s\n",
+              ha["err_fluid_u_f"].back(), hb["err_fluid_u_f"].back(), ha["err_bed_u_s"].back(),
+              hb["err_bed_u_s"].back(), ha["max_u_f"].back(), hb["max_u_f"].back());
+  EXPECT_NEAR(ha["err_fluid_u_f"].back(), hb["err_fluid_u_f"].back(), 1e-3);
+  EXPECT_NEAR(ha["err_bed_u_s"].back(), hb["err_bed_u_s"].back(), 5e-3);  // ~1: the layer is arrested in both
+  EXPECT_NEAR(hb["max_u_f"].back() / ha["max_u_f"].back(), 1.0, 5e-3);
+  EXPECT_NEAR(hb["solid_volume_rel"].back(), 0.0, 1e-6);
+  if (!HasFailure()) {
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
+}
+
 // N steps, then --resume for M more, against N + M steps in one go: the same state bit for bit, the same profiles
 // (numbering continued) and the same history, plus one row for the end of the first segment.
 TEST(PoiseuilleBedload, ResumeContinuesTheSameRun) {

@@ -24,8 +24,11 @@ struct GranularModel {
   int pressure_iterations;  ///< fixed-point iterations of p_s <-> phi_c(K(p_s)); 0: one evaluation
   /// Count the tangent slope d p_s / d gammadot of the dilatancy factor I_d^c2 (3.16) in the viscous dt limit
   /// (dilatancy.in_time_step; off by default: it diverges as gammadot^(c2-1) at small shear rates, and the dense
-  /// column evolves the same without it, docs/numerics.md). The collisional slope always counts.
+  /// column evolves the same without it, docs/numerics.md).
   bool dilatancy_in_dt;
+  /// Count the slope d p_s^c / d gammadot of the collisional pressure (3.17) in the viscous dt limit
+  /// (collisional.in_time_step, on by default). Near phi_0 it sets the bed-load step (dt ~ dp^2).
+  bool collisional_in_dt;
   /// Solid viscosity solved by backward Euler after the explicit step (kernels/two_phase_implicit_viscosity.cuh)
   /// instead of explicitly in the rates: nu_s then no longer limits dt, so nu_max can be large (two-phase only).
   bool implicit_viscosity;

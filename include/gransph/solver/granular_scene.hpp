@@ -25,6 +25,7 @@ struct GranularMaterial {
   double c1K = 0, c2 = 0.1, phi_c0 = 0.58, gammadot_floor = 0;
   bool dilatancy_in_dt = false;  ///< dilatancy.in_time_step: count the tangent slope of I_d^c2 in the dt limit
   double c3 = 2.5, c4 = 0.1, phi0 = 0.61, gap_floor = 1e-3;
+  bool collisional_in_dt = true;  ///< collisional.in_time_step: count d p_s^c / d gammadot in the dt limit
   double phi_donor = 1e-6;  ///< granular.donor_limit (0: the plain central solid flux)
   double mu1 = 0.364 /* tan 20 deg */, mu2 = 0.8, sqrt_I0 = 0.005;
   closures::FrictionReading reading = closures::FrictionReading::A;
@@ -55,6 +56,7 @@ GranularModel<D> make_granular_model(const GranularMaterial& c, double h, double
   m.smagorinsky = closures::make_smagorinsky_params(real(c.Cs), real(dp), real(c.n_damp), real(c.phi_hi));
   m.pressure_iterations = c.pressure_iterations;
   m.dilatancy_in_dt = c.dilatancy_in_dt;
+  m.collisional_in_dt = c.collisional_in_dt;
   m.implicit_viscosity = c.implicit_viscosity;
   m.implicit_fluid_viscosity = c.implicit_fluid_viscosity;
   m.implicit_tolerance = real(c.implicit_tolerance);
