@@ -19,7 +19,11 @@
 #   T_END      simulated end time [8] s (the fluid layer's slowest mode decays as exp(-t / 0.64 s))
 #   CASES      [glass pmma];  DPS  [1e-3 7.5e-4 5e-4];  PMMA_DPS  extra PMMA-only spacings [] (e.g. 2.5e-4)
 #   INIT       rest | analytic [rest]
-#   NU_MAX     frictional-viscosity cap [0.085] m^2/s; it limits dt (2.8e-6 s at 1 mm, glass; dt ~ h^2 / NU_MAX)
+#   SCHEME     explicit | implicit [explicit]. implicit: both viscosities by backward Euler and the collisional
+#              slope out of dt (--rheology.viscous_scheme implicit --fluid.viscous_scheme implicit
+#              --collisional.in_time_step false), so dt is the acoustic 0.25 h / c0 (3.7e-5 s at 1 mm, PMMA)
+#   NU_MAX     frictional-viscosity cap [0.085 explicit, 10 implicit] m^2/s; explicit: it limits dt (2.8e-6 s at
+#              1 mm, glass; dt ~ h^2 / NU_MAX)
 #   PROFILE    profile interval [0.25] s;  CKPT  checkpoint interval [0.25] s;  FRAMES  frame interval [0.5] s
 #   STEADY     drift of u_f over the last second under which a run counts as steady [1e-3]
 #   EXTRA      extra driver arguments, e.g. "--fluid.c0 25"
@@ -55,7 +59,13 @@ fi
 EXE="${BUILD:-$ROOT/build}/$NAME"
 [[ -x "$EXE" ]] || { echo "run_full.sh: $EXE not built (cmake --build <build> --target gransph_poiseuille_bedload)" >&2; exit 1; }
 WALL="${WALL:-480}"; T_END="${T_END:-8}"; CASES="${CASES:-glass pmma}"; DPS="${DPS:-1e-3 7.5e-4 5e-4}"
-PMMA_DPS="${PMMA_DPS:-}"; INIT="${INIT:-rest}"; NU_MAX="${NU_MAX:-0.085}"; PROFILE="${PROFILE:-0.25}"
+PMMA_DPS="${PMMA_DPS:-}"; INIT="${INIT:-rest}"; SCHEME="${SCHEME:-explicit}"; PROFILE="${PROFILE:-0.25}"
+case "$SCHEME" in
+  explicit) NU_MAX="${NU_MAX:-0.085}"; scheme_args=() ;;
+  implicit) NU_MAX="${NU_MAX:-10}"
+            scheme_args=(--rheology.viscous_scheme implicit --fluid.viscous_scheme implicit --collisional.in_time_step false) ;;
+  *) echo "run_full.sh: SCHEME must be explicit or implicit (got '$SCHEME')" >&2; exit 2 ;;
+esac
 CKPT="${CKPT:-0.25}"; FRAMES="${FRAMES:-0.5}"; STEADY="${STEADY:-1e-3}"; EXTRA="${EXTRA:-}"
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"
 CMP="$ROOT/validation/ouriemi/compare_profiles.py"
@@ -84,7 +94,7 @@ for r in "${runs[@]}"; do
   fi
   args=(--scene.case "$c" --scene.dp "$dp" --scene.init "$INIT" --rheology.nu_max "$NU_MAX" --time.end "$T_END"
         --measure.profile_interval "$PROFILE" --output.checkpoint_interval "$CKPT" --output.frame_interval "$FRAMES"
-        --output.progress_interval 60 -o "$d")
+        --output.progress_interval 60 -o "$d" ${scheme_args[@]+"${scheme_args[@]}"})
   how=fresh
   if [[ -f "$d/checkpoint.h5" ]]; then args+=(--resume); how="resumed at t = ${t:-?} s"; fi
   echo "  $c dp $dp: $how"
