@@ -15,6 +15,7 @@ import argparse
 import glob
 import os
 import sys
+import warnings
 
 import numpy as np
 
@@ -36,7 +37,8 @@ def profile_time(path):
 
 def averaged_profile(run, t_from, t_to):
     """Bin-by-bin mean of the run's profiles with t_from <= time <= t_to; also the list of times and the
-    bed-surface u_s (the highest bin with grains) of each profile."""
+    bed-surface u_s of each profile (u_ref of ouriemi_metrics.mobile_layer_from_us at the phi_s-based bed surface,
+    as compare_profiles.py and the run's history define it)."""
     files = sorted(glob.glob(os.path.join(run, "profile_[0-9][0-9][0-9][0-9].csv")))
     chosen, times, surface = [], [], []
     for f in files:
@@ -45,17 +47,16 @@ def averaged_profile(run, t_from, t_to):
             p = om.read_sph_profile(f)
             chosen.append(p)
             times.append(t)
-            has = np.isfinite(p["u_s"]) & (np.nan_to_num(p["phi_s"]) > 0.01)
-            surface.append(p["u_s"][has][-1] if has.any() else np.nan)
+            zp = om.bed_surface_from_phi(p["z"], p["phi_s"])
+            surface.append(om.mobile_layer_from_us(p["z"], p["u_s"], zp)["u_ref"])
     if not chosen:
         raise SystemExit(f"{run}: no profile between t = {t_from} and {t_to} s")
     z = chosen[0]["z"]
     mean = {"z": z}
-    with np.errstate(all="ignore"):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a bin with no grains in any profile: u_s stays nan
         for k in ("u_f", "u_s", "phi_s"):
-            stack = np.vstack([p[k] for p in chosen])
-            n = np.sum(np.isfinite(stack), axis=0)
-            mean[k] = np.where(n > 0, np.nansum(stack, axis=0) / np.maximum(n, 1), np.nan)  # no grains: nan
+            mean[k] = np.nanmean(np.vstack([p[k] for p in chosen]), axis=0)
     return mean, times, np.array(surface)
 
 
