@@ -139,6 +139,40 @@ struct ImplicitViscosityApply {
   }
 };
 
+/// The conjugate-gradient scalars, kept in device memory so that an iteration needs no host round trip
+/// (docs/performance.md, "Implicit viscosity on the GPU"). Iteration k (0-based) turns x_k into x_{k+1}:
+/// sums[k] = {r_k.z_k, r_k.r_k, (k = 0: b.b)}, pap[k] = dir_k . A dir_k, active[k] = whether iteration k runs
+/// (written by the kernel before it). Once a solve has stopped (converged, broken down, or at the iteration
+/// limit), the later iterations' kernels do nothing, so the host may queue several iterations between reads of
+/// `active` and still gets exactly the iterates of a loop that tested after every iteration.
+struct ImplicitViscosityOutcome {
+  double rr;       ///< r.r at exit
+  double bb;       ///< b.b
+  int iterations;  ///< iterations done
+  int pad;
+};
+struct ImplicitViscosityControl {
+  Sums<3>* sums;  ///< max_iterations + 1 entries
+  double* pap;    ///< max_iterations entries
+  int* active;    ///< max_iterations + 1 entries
+  ImplicitViscosityOutcome* outcome;
+  double tolerance;  ///< relative residual at which to stop
+  int max_iterations;
+  /// Whether iteration k + 1 runs, given the scalars up to iteration k (k = -1: before the first).
+  GRANSPH_HD bool continues_after(int k) const {
+    const bool ran = k < 0 || (active[k] != 0 && pap[k] > 0);
+    const int next = k + 1;
+    return ran && next < max_iterations && sqrt(sums[next].v[1]) > tolerance * sqrt(sums[0].v[2]);
+  }
+  /// Records how the solve ended when iteration k + 1 does not run (k = -1: it stopped before the first).
+  GRANSPH_HD void record_end(int k) const {
+    const bool ran = k < 0 || pap[k] > 0;  // a breakdown (dir . A dir <= 0) leaves x_k and r_k
+    outcome->iterations = ran ? k + 1 : k;
+    outcome->rr = sums[ran ? k + 1 : k].v[1];
+    outcome->bb = sums[0].v[2];
+  }
+};
+
 /// r = b - A x (A x already in w.adir), dir = r / diag; returns {r.z, r.r, b.b} of particle a.
 template <int D>
 struct ImplicitViscosityStart {
@@ -156,37 +190,73 @@ struct ImplicitViscosityStart {
   }
 };
 
-/// dir . A dir of particle a.
-template <int D>
-struct ImplicitViscosityCurvature {
-  ImplicitViscosityView<D> w;
-  GRANSPH_HD double operator()(index_t a) const { return double(dot(w.dir[a], w.adir[a])); }
+/// One thread, after the start: whether the first iteration runs.
+struct ImplicitViscosityBegin {
+  ImplicitViscosityControl c;
+  GRANSPH_HD void operator()(index_t) const {
+    const bool go = c.continues_after(-1);
+    c.active[0] = go ? 1 : 0;
+    if (!go) c.record_end(-1);
+  }
 };
 
-/// x += alpha dir, r -= alpha A dir; returns {r.z, r.r} with z = r / diag.
+/// adir = A dir over the unknowns (ImplicitViscosityApply) and dir . A dir of particle a, in one pass; nothing
+/// when iteration k does not run.
+template <bool Fluid, int D>
+struct ImplicitViscosityApplyCurvature {
+  ImplicitViscosityApply<Fluid, D> apply;  ///< with x = dir, out = adir
+  ImplicitViscosityControl c;
+  int k;
+  GRANSPH_HD double operator()(index_t a) const {
+    if (!c.active[k]) return 0;
+    apply(a);
+    return double(dot(apply.x[a], apply.out[a]));
+  }
+};
+
+/// x += alpha dir, r -= alpha A dir with alpha = r_k.z_k / pap_k; returns {r.z, r.r} with z = r / diag. Nothing
+/// (zero sums) when iteration k does not run or has broken down.
 template <int D>
 struct ImplicitViscosityUpdate {
   ImplicitViscosityView<D> w;
   Vec<D, real>* x;
-  real alpha;
+  ImplicitViscosityControl c;
+  int k;
   GRANSPH_HD Sums<3> operator()(index_t a) const {
+    Sums<3> s = Sums<3>::zero();
+    if (!c.active[k] || !(c.pap[k] > 0)) return s;
+    const real alpha = real(c.sums[k].v[0] / c.pap[k]);
     x[a] = x[a] + w.dir[a] * alpha;
     const Vec<D, real> r = w.res[a] - w.adir[a] * alpha;
     w.res[a] = r;
-    Sums<3> s;
     s.v[0] = double(dot(r, r)) / double(w.diag[a]);
     s.v[1] = double(dot(r, r));
-    s.v[2] = 0;
     return s;
   }
 };
 
-/// dir = r / diag + beta dir.
+/// dir = r / diag + beta dir with beta = r_{k+1}.z_{k+1} / r_k.z_k, when iteration k + 1 runs; particle 0 also
+/// writes active[k + 1] and, when the solve ends here, the outcome (only iteration k's slots are read
+/// otherwise, so there is no race).
 template <int D>
 struct ImplicitViscosityDirection {
   ImplicitViscosityView<D> w;
-  real beta;
-  GRANSPH_HD void operator()(index_t a) const { w.dir[a] = w.res[a] * (real(1) / w.diag[a]) + w.dir[a] * beta; }
+  ImplicitViscosityControl c;
+  int k;
+  GRANSPH_HD void operator()(index_t a) const {
+    if (!c.active[k]) {
+      if (a == 0) c.active[k + 1] = 0;  // a stopped solve stays stopped (the slot may hold an earlier solve's flag)
+      return;
+    }
+    const bool go = c.continues_after(k);
+    if (a == 0) {
+      c.active[k + 1] = go ? 1 : 0;
+      if (!go) c.record_end(k);
+    }
+    if (!go) return;
+    const real beta = real(c.sums[k + 1].v[0] / c.sums[k].v[0]);
+    w.dir[a] = w.res[a] * (real(1) / w.diag[a]) + w.dir[a] * beta;
+  }
 };
 
 }  // namespace gransph::kernels

@@ -169,3 +169,54 @@ TEST(ImplicitViscosity, DryScenesRefuseIt) {
   EXPECT_THROW((GranularSolver<Features<2, Phases::dry_granular>>(s.particles, s.domain, s.model, Numerics{})),
                std::invalid_argument);
 }
+
+// The CG scalars stay on the device and the host reads the stop flag only now and then (the GPU default): the
+// iterations queued past the stop must do nothing, so every read interval gives the same bits and iteration counts.
+TEST(ImplicitViscosity, LazyStopReadsGiveTheSameIterates) {
+  const int intervals[3] = {1, 7, -1};  // every iteration, every 7th, the GPU's adaptive reads
+  HostParticles<2> h[3];
+  std::uint64_t total[3], queued[3];
+  for (int c = 0; c < 3; ++c) {
+    auto s = shear_box(1.0, true);
+    GranularSolver<Feat> solver(s.particles, s.domain, s.model, Numerics{});
+    solver.set_implicit_read_interval(intervals[c]);
+    for (int i = 0; i < 12; ++i) solver.step();
+    h[c] = solver.snapshot();
+    total[c] = solver.implicit_iterations_total();
+    queued[c] = solver.implicit_iterations_queued();
+    std::printf("read interval %d: %llu CG iterations in 12 steps (%llu queued), last solve %d\n", intervals[c],
+                (unsigned long long)total[c], (unsigned long long)queued[c], solver.implicit_iterations());
+  }
+  ASSERT_GT(total[0], 12u * 3u);  // several iterations a solve
+  EXPECT_EQ(queued[0], total[0]);
+  EXPECT_GT(queued[1], total[1]);  // iterations were queued past the stop: they must have done nothing
+  for (int c = 1; c < 3; ++c) {
+    EXPECT_EQ(total[c], total[0]);
+    for (std::size_t i = 0; i < h[0].size(); ++i) {
+      ASSERT_EQ(h[0].vel_s[i][0], h[c].vel_s[i][0]) << "particle " << i << ", interval " << intervals[c];
+      ASSERT_EQ(h[0].vel_s[i][1], h[c].vel_s[i][1]) << "particle " << i << ", interval " << intervals[c];
+    }
+  }
+}
+
+// At the iteration limit the solve stops, with either read policy, and the run fails naming the limit.
+TEST(ImplicitViscosity, IterationLimitStopsTheRunWithAClearMessage) {
+  for (int interval : {1, 5, -1}) {
+    auto s = shear_box(1.0, true);
+    s.model.implicit_max_iterations = 2;
+    s.model.implicit_tolerance = real(1e-7);
+    GranularSolver<Feat> solver(s.particles, s.domain, s.model, Numerics{});
+    solver.set_implicit_read_interval(interval);
+    solver.refresh();
+    const double nu = 1.0, k = 2 * kPi / (kN * kDp);
+    try {
+      solver.implicit_viscosity_solve<false>(real(5.0 / (nu * k * k)));
+      ADD_FAILURE() << "no error after 2 iterations";
+    } catch (const NumericalError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("after 2 conjugate-gradient iterations"), std::string::npos) << m;
+      EXPECT_NE(m.find("rheology.implicit_max_iterations = 2"), std::string::npos) << m;
+    }
+    EXPECT_EQ(solver.implicit_iterations(), 2);
+  }
+}

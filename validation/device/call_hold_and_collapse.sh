@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # One device call with carried binaries (devbin/cuda: built on the project machine with nvcc for sm_90, no VTK),
-# its parts one after another so that each has the card alone (two processes sharing it run ~3x slower each):
-#   tests    a few GPU test binaries (neighbours incl. row ranges, hydrostatic incl. the wall-tension floor, collapse);
+# its parts one after another, in the order PARTS names them, so that each has the card alone (two processes sharing
+# it run ~3x slower each):
+#   tests    GPU test binaries: TESTS="binary:gtest-filter ..." (default: neighbours incl. row ranges, hydrostatic incl.
+#            the wall-tension floor, collapse);
 #   bench    benchmarks/run_device.sh SETS="$BENCH_SETS" (default rows: fast path step 5 A/B; bench.json/csv
 #            under $OUT/bench);
 #   hold     the settled loose deposit held for HOLD_STEPS steps: resumed from the checkpoint carried in
@@ -28,30 +30,32 @@ mkdir -p "$OUT" res
 now() { echo $(( $(date +%s) - T0 )); }
 left() { echo $(( BUDGET - $(now) )); }
 log() { echo "[+$(now)s] $*" | tee -a "$OUT/summary.txt"; }
-has() { [[ " $PARTS " == *" $1 "* ]]; }
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a "$OUT/summary.txt"
 log "binaries: $(cat "$B/COMMIT" 2>/dev/null || echo unknown commit); parts: $PARTS"
 
-if has tests; then
-  for spec in "test_neighbours:*" "test_hydrostatic:*Tank2D:*Walls*" "test_column_collapse:*"; do
+part_tests() {
+  local specs="${TESTS:-test_neighbours:* test_hydrostatic:*Tank2D:*Walls* test_column_collapse:*}"
+  set -f  # the gtest filters are not file patterns
+  for spec in $specs; do
     t="${spec%%:*}"; filter="${spec#*:}"
     exe=$(find "$B/tests" -name "$t" -type f | head -1)
     [ -x "$exe" ] || { log "$t: not carried"; continue; }
     timeout 120 "$exe" --gtest_brief=1 --gtest_filter="$filter" > "res/$t.log" 2>&1
     log "$t (GPU) rc $?: $(grep -E 'PASSED|FAILED' "res/$t.log" | tr '\n' ' ' | cut -c1-200)"
-    grep -E "walls above|hydrostatic 2D|front" "res/$t.log" | head -4 | tee -a "$OUT/summary.txt"
+    grep -E "walls above|hydrostatic 2D|front|CG|read interval" "res/$t.log" | head -6 | tee -a "$OUT/summary.txt"
   done
+  set +f
   cp res/test_*.log "$OUT/" 2>/dev/null
-fi
+}
 
-if has bench; then
+part_bench() {
   OUT="$OUT/bench" LOGDIR="$OUT/bench" BUILD="$B" SKIP_BUILD=1 HEADER=0 SETS="$BENCH_SETS" \
     DEADLINE=$(( T0 + BUDGET - ${BENCH_RESERVE:-60} )) benchmarks/run_device.sh > res/bench.log 2>&1
   log "bench sets ($BENCH_SETS) rc $?"
   tail -15 res/bench.log | tee -a "$OUT/summary.txt"
-fi
+}
 
-if has hold; then
+part_hold() {
   share=$(( $(left) - 40 ))
   [ "$share" -gt "$HOLD_SHARE" ] && share=$HOLD_SHARE
   if [ -f "$HOLD_DIR/checkpoint.h5" ] && [ "$share" -gt 30 ]; then
@@ -77,9 +81,9 @@ if has hold; then
   else
     log "hold skipped (no $HOLD_DIR/checkpoint.h5 or no time: $share s)"
   fi
-fi
+}
 
-if has collapse; then
+part_collapse() {
   share=$(( ($(left) - 40) / $(echo $COLLAPSE_RUNS | wc -w) ))
   [ "$share" -gt "$COLLAPSE_SHARE" ] && share=$COLLAPSE_SHARE
   if [ "$share" -gt 30 ]; then
@@ -91,5 +95,12 @@ if has collapse; then
   else
     log "collapse skipped (no time: $share s each)"
   fi
-fi
+}
+
+for part in $PARTS; do
+  case $part in
+    tests|bench|hold|collapse) "part_$part" ;;
+    *) log "unknown part '$part' (tests, bench, hold, collapse)" ;;
+  esac
+done
 log "done in $(now) s"

@@ -14,6 +14,8 @@
 #include <thrust/iterator/counting_iterator.h>
 
 #if defined(GRANSPH_BACKEND_CUDA)
+#include <cub/device/device_reduce.cuh>
+#include <thrust/iterator/transform_iterator.h>
 #include <thrust/system/cuda/execution_policy.h>
 #else
 #include <thrust/system/omp/execution_policy.h>
@@ -81,6 +83,31 @@ T transform_reduce_index(index_t n, const F& f, T init, Op op) {
   profile::Scope prof("reduce");
   return thrust::transform_reduce(exec_policy(), thrust::counting_iterator<index_t>(0),
                                   thrust::counting_iterator<index_t>(n), f, init, op);
+}
+
+/// As transform_reduce_index, but the result goes to `out`, a pointer into device memory (host memory on the CPU
+/// backend), and nothing is read back: on the GPU the call only queues the reduction, so a loop of dependent
+/// kernels (e.g. conjugate-gradient iterations whose scalars stay on the device) runs without host round trips.
+/// Same order of summation as transform_reduce_index on the CPU backend, hence the same bits.
+template <class T, class F, class Op>
+void transform_reduce_index_into(index_t n, const F& f, T init, Op op, T* out) {
+  profile::Scope prof("reduce_into");
+#if defined(GRANSPH_BACKEND_CUDA)
+  auto in = thrust::make_transform_iterator(thrust::counting_iterator<index_t>(0), f);
+  std::size_t bytes = 0;
+  cuda_check(cub::DeviceReduce::Reduce(nullptr, bytes, in, out, static_cast<int>(n), op, init),
+             "cub::DeviceReduce::Reduce (size query)");
+  auto& alloc = detail::temp_allocator();
+  char* tmp = alloc.allocate(static_cast<std::ptrdiff_t>(bytes));
+  // Returned to the pool at once: the next user of the block is queued on the same (default) stream, after this.
+  const cudaError_t err = cub::DeviceReduce::Reduce(tmp, bytes, in, out, static_cast<int>(n), op, init);
+  alloc.deallocate(tmp, bytes);
+  cuda_check(err, "cub::DeviceReduce::Reduce");
+  detail::check_launch("transform_reduce_index_into");
+#else
+  *out = thrust::transform_reduce(exec_policy(), thrust::counting_iterator<index_t>(0),
+                                  thrust::counting_iterator<index_t>(n), f, init, op);
+#endif
 }
 
 /// Max over i in [0, n) of f(i) (returns init when n == 0).

@@ -18,6 +18,13 @@
 
 namespace gransph {
 
+/// Whether this build runs its kernels on the GPU (the CUDA backend).
+#if defined(GRANSPH_BACKEND_CUDA)
+inline constexpr bool kBackendIsCuda = true;
+#else
+inline constexpr bool kBackendIsCuda = false;
+#endif
+
 /// Error raised by a failing backend call; the message names the call or kernel and the error.
 class BackendError : public std::runtime_error {
  public:

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstring>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -83,6 +84,17 @@ class DeviceBuffer {
     std::memcpy(static_cast<void*>(host.data()), data_, size_ * sizeof(T));
 #endif
     return host;
+  }
+  /// Copies elements [offset, offset + n) to host memory (a small read, e.g. one scalar of a device-side loop;
+  /// on the GPU it waits for the work queued before it).
+  void copy_out(T* host, std::size_t offset, std::size_t n) const {
+    if (n == 0) return;
+    if (offset + n > size_) throw std::out_of_range("DeviceBuffer::copy_out past the end of the buffer");
+#if defined(GRANSPH_BACKEND_CUDA)
+    GRANSPH_CUDA_CHECK(cudaMemcpy(host, data_ + offset, n * sizeof(T), cudaMemcpyDeviceToHost));
+#else
+    std::memcpy(static_cast<void*>(host), data_ + offset, n * sizeof(T));
+#endif
   }
   /// Device-to-device copy from another buffer of the same size.
   void copy_from(const DeviceBuffer& src) {

@@ -92,6 +92,11 @@ class GranularSolver {
         }
         cg_diag_.resize(n_);
         fill(cg_diag_, real(1));
+        const auto iterations = static_cast<std::size_t>(m_.implicit_max_iterations);
+        cg_sums_.resize(iterations + 1);
+        cg_pap_.resize(iterations);
+        cg_active_.resize(iterations + 1);
+        cg_outcome_.resize(1);
       }
     }
   }
@@ -124,6 +129,12 @@ class GranularSolver {
   int implicit_iterations() const { return cg_last_iterations_; }
   std::uint64_t implicit_iterations_total() const { return cg_total_iterations_; }
   double implicit_max_residual() const { return cg_max_residual_; }
+  /// How often the implicit solve reads its stop flag back: n >= 1 after every n-th iteration, -1 first where the
+  /// last solve stopped and then every 1/8 of that (the GPU default), 0 the backend's default (CPU: 1). Every
+  /// choice gives the same iterates; only the iterations queued past the stop (which do nothing) differ.
+  void set_implicit_read_interval(int n) { cg_read_interval_ = n; }
+  /// Iterations queued so far (>= implicit_iterations_total(); the excess did nothing).
+  std::uint64_t implicit_iterations_queued() const { return cg_queued_iterations_; }
 
   /// Solves the backward-Euler viscous step over dt in place on the fluid (Fluid = true) or the grain velocities
   /// (called by step() when model().implicit_fluid_viscosity / implicit_viscosity; public for tests). Uses the
@@ -142,30 +153,41 @@ class GranularSolver {
       Vec<D, real>* x = Fluid ? p.vel : p.vel_s;
       parallel_for("implicit_visc_setup", n_,
                    kernels::ImplicitViscositySetup<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt});
-      auto apply = [&](const Vec<D, real>* in, Vec<D, real>* out) {
-        parallel_for("implicit_visc_apply", n_,
-                     kernels::ImplicitViscosityApply<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt, in, out});
-      };
-      apply(x, w.adir);  // the explicit-step velocity is the first guess
-      auto s = transform_reduce_index(n_, kernels::ImplicitViscosityStart<D>{w}, Sums<3>::zero(), SumOf<3>());
-      const double bnorm = std::sqrt(s.v[2]);
-      const double tol = double(m_.implicit_tolerance) * bnorm;
-      double rz = s.v[0], rr = s.v[1];
-      int it = 0;
-      while (std::sqrt(rr) > tol && it < m_.implicit_max_iterations) {
-        apply(w.dir, w.adir);
-        const double pAp = reduce_sum<double>(n_, kernels::ImplicitViscosityCurvature<D>{w}, 0.0);
-        if (!(pAp > 0)) break;  // converged to round-off (or a broken matrix: caught below)
-        const double alpha = rz / pAp;
-        s = transform_reduce_index(n_, kernels::ImplicitViscosityUpdate<D>{w, x, real(alpha)}, Sums<3>::zero(),
-                                   SumOf<3>());
-        ++it;
-        const double rz_new = s.v[0];
-        rr = s.v[1];
-        if (std::sqrt(rr) <= tol) break;
-        parallel_for("implicit_visc_direction", n_, kernels::ImplicitViscosityDirection<D>{w, real(rz_new / rz)});
-        rz = rz_new;
+      // A x of the explicit-step velocity, the first guess
+      parallel_for("implicit_visc_apply", n_,
+                   kernels::ImplicitViscosityApply<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt, x, w.adir});
+      const kernels::ImplicitViscosityControl c{cg_sums_.data(), cg_pap_.data(), cg_active_.data(),
+                                                cg_outcome_.data(), double(m_.implicit_tolerance),
+                                                m_.implicit_max_iterations};
+      transform_reduce_index_into(n_, kernels::ImplicitViscosityStart<D>{w}, Sums<3>::zero(), SumOf<3>(), c.sums);
+      parallel_for("implicit_visc_begin", 1, kernels::ImplicitViscosityBegin{c});
+      // The scalars stay on the device; the host reads the stop flag only now and then. On the GPU the first read
+      // is where the last solve stopped (consecutive solves take similar counts), then every ~1/8 of that; on the
+      // CPU a read costs nothing, so after every iteration. Iterations queued past the stop do nothing.
+      const int mode = cg_read_interval_ != 0 ? cg_read_interval_ : (kBackendIsCuda ? -1 : 1);
+      const int first_read = mode > 0 ? mode : std::max(1, cg_last_iterations_);
+      const int read_every = mode > 0 ? mode : std::max(1, cg_last_iterations_ / 8);
+      int active = 1;
+      if (mode == 1) cg_active_.copy_out(&active, 0, 1);
+      const kernels::ImplicitViscosityApply<Fluid, D> apply_dir{p, g, w, grid_, cs, ce, m_, dt, w.dir, w.adir};
+      for (int k = 0, next_read = first_read; active && k < m_.implicit_max_iterations;) {
+        transform_reduce_index_into(n_, kernels::ImplicitViscosityApplyCurvature<Fluid, D>{apply_dir, c, k}, 0.0,
+                                    thrust::plus<double>(), c.pap + k);
+        transform_reduce_index_into(n_, kernels::ImplicitViscosityUpdate<D>{w, x, c, k}, Sums<3>::zero(),
+                                    SumOf<3>(), c.sums + k + 1);
+        parallel_for("implicit_visc_direction", n_, kernels::ImplicitViscosityDirection<D>{w, c, k});
+        ++k;
+        ++cg_queued_iterations_;
+        if (k >= next_read) {
+          cg_active_.copy_out(&active, static_cast<std::size_t>(k), 1);
+          next_read = k + read_every;
+        }
       }
+      kernels::ImplicitViscosityOutcome outcome{};
+      cg_outcome_.copy_out(&outcome, 0, 1);
+      const int it = outcome.iterations;
+      const double rr = outcome.rr;
+      const double bnorm = std::sqrt(outcome.bb);
       const double rel = bnorm > 0 ? std::sqrt(rr) / bnorm : 0.0;
       cg_last_iterations_ = it;
       cg_total_iterations_ += static_cast<std::uint64_t>(it);
@@ -601,7 +623,14 @@ class GranularSolver {
   DeviceBuffer<Vec<D, real>> acc_s_, vel_s_ghost_;
   DeviceBuffer<Vec<D, real>> cg_rhs_, cg_res_, cg_dir_, cg_adir_;  // implicit solid viscosity only
   DeviceBuffer<real> cg_diag_;
+  // The conjugate-gradient scalars of a solve, on the device (kernels::ImplicitViscosityControl).
+  DeviceBuffer<Sums<3>> cg_sums_;
+  DeviceBuffer<double> cg_pap_;
+  DeviceBuffer<int> cg_active_;
+  DeviceBuffer<kernels::ImplicitViscosityOutcome> cg_outcome_;
   int cg_last_iterations_ = 0;
+  int cg_read_interval_ = 0;
+  std::uint64_t cg_queued_iterations_ = 0;
   std::uint64_t cg_total_iterations_ = 0;
   double cg_max_residual_ = 0;
   double time_ = 0, dt_ = 0, dt_adaptive_ = 0;

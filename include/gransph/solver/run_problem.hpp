@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -29,6 +30,16 @@ namespace gransph {
 enum ExitCode : int { kExitOk = 0, kExitBadInput = 2, kExitNumerical = 3, kExitIo = 4 };
 
 namespace detail {
+
+/// Conjugate-gradient iterations done so far by a solver with an implicit viscosity (0 for other solvers).
+template <class S>
+auto implicit_iterations_of(const S& s, int) -> decltype(s.implicit_iterations_total(), std::uint64_t()) {
+  return s.implicit_iterations_total();
+}
+template <class S>
+std::uint64_t implicit_iterations_of(const S&, long) {
+  return 0;
+}
 
 /// Formats seconds as h:mm:ss.
 inline std::string hms(double s) {
@@ -202,6 +213,7 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
   const auto wall0 = clock::now();
   auto last_progress = wall0;
   const std::uint64_t step0 = s.steps();
+  std::uint64_t progress_step = step0, progress_cg = implicit_iterations_of(s, 0);
   const double t0 = s.time();
   bool interrupted = false;
   try {
@@ -227,8 +239,15 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
         const double wall = std::chrono::duration<double>(now - wall0).count();
         const double sps = (s.steps() - step0) / wall;
         const double eta = (t_end - s.time()) / ((s.time() - t0) / wall);
-        std::printf("t = %.5g / %.4g s  dt = %.3e s (%s)  %.1f steps/s  %.3e particle-steps/s  ETA %s\n", s.time(),
+        std::printf("t = %.5g / %.4g s  dt = %.3e s (%s)  %.1f steps/s  %.3e particle-steps/s  ETA %s", s.time(),
                     t_end, s.dt(), to_string(s.dt_limit()), sps, sps * s.size(), hms(eta).c_str());
+        // the implicit viscosity's cost: CG iterations per step since the last progress line
+        const std::uint64_t cg = implicit_iterations_of(s, 0);
+        if (cg > progress_cg && s.steps() > progress_step)
+          std::printf("  CG %.1f it/step", double(cg - progress_cg) / double(s.steps() - progress_step));
+        std::printf("\n");
+        progress_step = s.steps();
+        progress_cg = cg;
         std::fflush(stdout);
       }
       if (const int sig = stop_requested()) {
@@ -261,9 +280,12 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
   write_checkpoint(out / "checkpoint.h5");
   const double wall = std::chrono::duration<double>(clock::now() - wall0).count();
   const double steps = double(s.steps() - step0);
-  std::printf("done: t = %.6g s, %llu steps in %.2f s wall (%.3f ms/step, %.3e particle-steps/s), %llu neighbour builds\n",
+  std::printf("done: t = %.6g s, %llu steps in %.2f s wall (%.3f ms/step, %.3e particle-steps/s), %llu neighbour builds",
               s.time(), static_cast<unsigned long long>(s.steps()), wall, steps > 0 ? 1e3 * wall / steps : 0.0,
               steps > 0 ? steps * s.size() / wall : 0.0, static_cast<unsigned long long>(s.neighbour_builds()));
+  if (const std::uint64_t cg = implicit_iterations_of(s, 0); cg > 0 && steps > 0)
+    std::printf(", %.1f CG iterations per step", double(cg) / steps);  // total since the start (or the resume)
+  std::printf("\n");
   if (!interrupted) problem.template report<D>(s, params, std::cout);
   return kExitOk;
 }
