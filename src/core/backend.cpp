@@ -18,6 +18,13 @@ bool sync_after_launch() {
   }();
   return on;
 }
+bool thrust_reductions() {
+  static const bool on = [] {
+    const char* v = std::getenv("GRANSPH_THRUST_REDUCE");
+    return v && *v && *v != '0';
+  }();
+  return on;
+}
 }  // namespace detail
 #endif
 

@@ -41,6 +41,66 @@ TempAllocator& temp_allocator();
 }  // namespace detail
 #endif
 
+#if defined(GRANSPH_BACKEND_CUDA)
+namespace detail {
+// A two-kernel reduction of our own (per-block partials, then one block over them): two launches and nothing else
+// on the host. Thrust's and CUB's dispatch (a size query, then the reduction, plus device and occupancy queries)
+// cost tens of microseconds of host time per call, which at the sizes of a step is more than the reduction
+// (docs/performance.md, session 9). Fixed block count for a given n, so the result is deterministic.
+constexpr int kReduceBlock = 256;
+constexpr int kReduceMaxBlocks = 1024;
+inline int reduce_blocks(index_t n) {
+  const long long b = (static_cast<long long>(n) + kReduceBlock - 1) / kReduceBlock;
+  return static_cast<int>(b < 1 ? 1 : (b > kReduceMaxBlocks ? kReduceMaxBlocks : b));
+}
+template <class T, class Op>
+__device__ void reduce_block_in_shared(T* s, Op op) {
+  for (int w = kReduceBlock / 2; w > 0; w >>= 1) {
+    if (static_cast<int>(threadIdx.x) < w) s[threadIdx.x] = op(s[threadIdx.x], s[threadIdx.x + w]);
+    __syncthreads();
+  }
+}
+template <class T, class F, class Op>
+static __global__ void __launch_bounds__(kReduceBlock) reduce_partials_kernel(index_t n, F f, T init, Op op,
+                                                                              T* partial) {
+  __shared__ T s[kReduceBlock];
+  T acc = init;
+  for (index_t i = blockIdx.x * kReduceBlock + threadIdx.x; i < n; i += gridDim.x * kReduceBlock) acc = op(acc, f(i));
+  s[threadIdx.x] = acc;
+  __syncthreads();
+  reduce_block_in_shared(s, op);
+  if (threadIdx.x == 0) partial[blockIdx.x] = s[0];
+}
+template <class T, class Op>
+static __global__ void __launch_bounds__(kReduceBlock) reduce_final_kernel(int m, const T* partial, T init, Op op,
+                                                                           T* out) {
+  __shared__ T s[kReduceBlock];
+  T acc = init;
+  for (int i = threadIdx.x; i < m; i += kReduceBlock) acc = op(acc, partial[i]);
+  s[threadIdx.x] = acc;
+  __syncthreads();
+  reduce_block_in_shared(s, op);
+  if (threadIdx.x == 0) *out = s[0];
+}
+/// Whether the reductions use Thrust (GRANSPH_THRUST_REDUCE=1 in the environment: for A/B measurements) instead of
+/// the kernels above.
+bool thrust_reductions();
+/// Queues the reduction of f over [0, n) into *out (device memory). init must be an identity of op (it is
+/// combined once per thread).
+template <class T, class F, class Op>
+void own_reduce_into(index_t n, const F& f, T init, Op op, T* out) {
+  const int blocks = reduce_blocks(n);
+  auto& alloc = temp_allocator();
+  T* partial = reinterpret_cast<T*>(alloc.allocate(static_cast<std::ptrdiff_t>(blocks * sizeof(T))));
+  reduce_partials_kernel<<<blocks, kReduceBlock>>>(n, f, init, op, partial);
+  reduce_final_kernel<<<1, kReduceBlock>>>(blocks, partial, init, op, out);
+  // Back to the pool at once: its next user is queued on the same (default) stream, after these kernels.
+  alloc.deallocate(reinterpret_cast<char*>(partial), blocks * sizeof(T));
+  check_launch("reduction");
+}
+}  // namespace detail
+#endif
+
 /// The Thrust execution policy of this backend.
 inline auto exec_policy() {
 #if defined(GRANSPH_BACKEND_CUDA)
@@ -78,9 +138,22 @@ index_t copy_indices_if(index_t n, const Pred& pred, index_t* out) {
 
 /// op-reduction over i in [0, n) of f(i), starting from init; T may be a struct (e.g. several maxima at once, one
 /// pass and one device-to-host copy). op must be associative and commutative.
+/// On the GPU init must be an identity of op (0 for sums, the lowest value for maxima), as at every call here.
 template <class T, class F, class Op>
 T transform_reduce_index(index_t n, const F& f, T init, Op op) {
   profile::Scope prof("reduce");
+#if defined(GRANSPH_BACKEND_CUDA)
+  if (!detail::thrust_reductions()) {
+    auto& alloc = detail::temp_allocator();
+    T* d = reinterpret_cast<T*>(alloc.allocate(static_cast<std::ptrdiff_t>(sizeof(T))));
+    detail::own_reduce_into(n, f, init, op, d);
+    T r;
+    const cudaError_t err = cudaMemcpy(&r, d, sizeof(T), cudaMemcpyDeviceToHost);
+    alloc.deallocate(reinterpret_cast<char*>(d), sizeof(T));
+    cuda_check(err, "cudaMemcpy (reduction result)");
+    return r;
+  }
+#endif
   return thrust::transform_reduce(exec_policy(), thrust::counting_iterator<index_t>(0),
                                   thrust::counting_iterator<index_t>(n), f, init, op);
 }
@@ -93,6 +166,10 @@ template <class T, class F, class Op>
 void transform_reduce_index_into(index_t n, const F& f, T init, Op op, T* out) {
   profile::Scope prof("reduce_into");
 #if defined(GRANSPH_BACKEND_CUDA)
+  if (!detail::thrust_reductions()) {
+    detail::own_reduce_into(n, f, init, op, out);
+    return;
+  }
   auto in = thrust::make_transform_iterator(thrust::counting_iterator<index_t>(0), f);
   std::size_t bytes = 0;
   cuda_check(cub::DeviceReduce::Reduce(nullptr, bytes, in, out, static_cast<int>(n), op, init),

@@ -1,0 +1,1 @@
+gransph_add_test(test_reductions test_reductions.cpp)
