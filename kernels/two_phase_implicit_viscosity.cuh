@@ -68,6 +68,15 @@ struct ImplicitViscosityView {
   Vec<D, real>* res;   ///< residual r = b - A x
   Vec<D, real>* dir;   ///< search direction
   Vec<D, real>* adir;  ///< A dir
+  /// The off-diagonal couplings dt k_ab to unknown neighbours, stored by the setup pass in an ELL table (slot s of
+  /// particle a at s * n + a: neighbouring threads read neighbouring addresses), so that the operator pass of
+  /// every iteration is a loop of independent loads instead of a neighbour search. Up to `capacity` per particle;
+  /// a particle with more (count > capacity) falls back to the search. capacity 0: no table.
+  index_t* ell_nbr;
+  real* ell_coef;
+  index_t* ell_count;
+  index_t capacity;
+  index_t n;
 };
 
 /// Assembles the diagonal and the right-hand side from the explicit-step velocity u* (p.vel or p.vel_s).
@@ -86,6 +95,7 @@ struct ImplicitViscositySetup {
     if (!implicit_unknown<Fluid>(p, g, m, a)) {
       w.diag[a] = real(1);
       w.rhs[a] = Vec<D, real>::zero();
+      if (w.capacity > 0) w.ell_count[a] = 0;
       return;
     }
     const SmoothingKernel<D, real> W(m.kernel, m.h);
@@ -93,6 +103,7 @@ struct ImplicitViscositySetup {
     const Vec<D, real>* u = implicit_velocity<Fluid>(p);
     real diag = implicit_weight<Fluid>(p, m, a);
     Vec<D, real> rhs = u[a] * diag;
+    index_t stored = 0;
     for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s,
                        [&](index_t b, const Vec<D, real>&, real r2) {
                          if (b == a) return;
@@ -100,11 +111,21 @@ struct ImplicitViscositySetup {
                          const real k = implicit_pair_coefficient<Fluid>(p, g, m, W, a, b, wall_b, r2, dt);
                          if (!(k > real(0))) return;
                          diag += k;
-                         if (wall_b) rhs += implicit_ghost<Fluid>(p, g, b) * k;
-                         else if (!implicit_unknown<Fluid>(p, g, m, b)) rhs += u[b] * k;
+                         if (wall_b) {
+                           rhs += implicit_ghost<Fluid>(p, g, b) * k;
+                         } else if (!implicit_unknown<Fluid>(p, g, m, b)) {
+                           rhs += u[b] * k;
+                         } else {  // an off-diagonal entry, in the order the operator's search would meet it
+                           if (stored < w.capacity) {
+                             w.ell_nbr[stored * w.n + a] = b;
+                             w.ell_coef[stored * w.n + a] = k;
+                           }
+                           ++stored;
+                         }
                        });
     w.diag[a] = diag;
     w.rhs[a] = rhs;
+    if (w.capacity > 0) w.ell_count[a] = stored;
   }
 };
 
@@ -126,10 +147,16 @@ struct ImplicitViscosityApply {
       out[a] = Vec<D, real>::zero();
       return;
     }
+    Vec<D, real> off = Vec<D, real>::zero();
+    if (w.capacity > 0 && w.ell_count[a] <= w.capacity) {  // the stored couplings: same terms, same order
+      const index_t c = w.ell_count[a];
+      for (index_t k = 0; k < c; ++k) off += x[w.ell_nbr[k * w.n + a]] * w.ell_coef[k * w.n + a];
+      out[a] = x[a] * w.diag[a] - off;
+      return;
+    }
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
-    Vec<D, real> off = Vec<D, real>::zero();
     for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s,
                        [&](index_t b, const Vec<D, real>&, real r2) {
                          if (b == a || p.type[b] == kWall || !implicit_unknown<Fluid>(p, g, m, b)) return;

@@ -199,6 +199,35 @@ TEST(ImplicitViscosity, LazyStopReadsGiveTheSameIterates) {
   }
 }
 
+// The operator's couplings stored by the setup pass (an ELL table) against the neighbour search in every iteration,
+// and a table too small for most particles (they fall back to the search): the same bits, solid and fluid solves.
+TEST(ImplicitViscosity, StoredCouplingsGiveTheSameIterates) {
+  const index_t capacities[3] = {0, 40, 3};
+  for (int fluid = 0; fluid < 2; ++fluid) {
+    HostParticles<2> h[3];
+    std::uint64_t total[3];
+    for (int c = 0; c < 3; ++c) {
+      auto s = fluid ? shear_box(0.085, true, 0.01, true) : shear_box(1.0, true);
+      GranularSolver<Feat> solver(s.particles, s.domain, s.model, Numerics{});
+      solver.set_implicit_stored_couplings(capacities[c]);
+      for (int i = 0; i < 12; ++i) solver.step();
+      h[c] = solver.snapshot();
+      total[c] = solver.implicit_iterations_total();
+    }
+    std::printf("%s: %llu CG iterations in 12 steps with every capacity\n", fluid ? "fluid and solid" : "solid",
+                (unsigned long long)total[0]);
+    ASSERT_GT(total[0], 12u);
+    for (int c = 1; c < 3; ++c) {
+      EXPECT_EQ(total[c], total[0]);
+      for (std::size_t i = 0; i < h[0].size(); ++i)
+        for (int k = 0; k < 2; ++k) {
+          ASSERT_EQ(h[0].vel_s[i][k], h[c].vel_s[i][k]) << "particle " << i << ", capacity " << capacities[c];
+          ASSERT_EQ(h[0].vel[i][k], h[c].vel[i][k]) << "particle " << i << ", capacity " << capacities[c];
+        }
+    }
+  }
+}
+
 // At the iteration limit the solve stops, with either read policy, and the run fails naming the limit.
 TEST(ImplicitViscosity, IterationLimitStopsTheRunWithAClearMessage) {
   for (int interval : {1, 5, -1}) {

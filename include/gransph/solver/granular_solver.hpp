@@ -2,7 +2,9 @@
 /// @brief The step loop of granular scenes: two-phase (the paper's model) or dry granular.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -97,6 +99,11 @@ class GranularSolver {
         cg_pap_.resize(iterations);
         cg_active_.resize(iterations + 1);
         cg_outcome_.resize(1);
+        // GRANSPH_IMPLICIT_COUPLINGS=<capacity> in the environment overrides the table's size (0: none), for A/B
+        // measurements; the iterates do not depend on it.
+        if (const char* e = std::getenv("GRANSPH_IMPLICIT_COUPLINGS"); e && *e)
+          cg_ell_capacity_ = static_cast<index_t>(std::max(0L, std::strtol(e, nullptr, 10)));
+        allocate_implicit_table();
       }
     }
   }
@@ -133,6 +140,14 @@ class GranularSolver {
   /// last solve stopped and then every 1/8 of that (the GPU default), 0 the backend's default (CPU: 1). Every
   /// choice gives the same iterates; only the iterations queued past the stop (which do nothing) differ.
   void set_implicit_read_interval(int n) { cg_read_interval_ = n; }
+  /// Off-diagonal couplings stored per particle for the implicit solve's operator (kernels::ImplicitViscosityView;
+  /// default 40 in 2D, 128 in 3D: ~1.5x the Wendland neighbours at h = 1.3 dp, 2 dp); 0 = none, the operator then
+  /// searches the neighbours in every iteration. Particles with more couplings fall back to the search. Either way
+  /// the iterates are the same (for tests and measurements).
+  void set_implicit_stored_couplings(index_t capacity) {
+    cg_ell_capacity_ = capacity;
+    allocate_implicit_table();
+  }
   /// Iterations queued so far (>= implicit_iterations_total(); the excess did nothing).
   std::uint64_t implicit_iterations_queued() const { return cg_queued_iterations_; }
 
@@ -146,8 +161,11 @@ class GranularSolver {
       profile::Scope prof(Fluid ? "stage:implicit_fluid_viscosity" : "stage:implicit_solid_viscosity");
       auto p = store_.view();
       auto g = view();
-      const kernels::ImplicitViscosityView<D> w{cg_rhs_.data(), cg_diag_.data(), cg_res_.data(), cg_dir_.data(),
-                                                cg_adir_.data()};
+      const index_t cap = cg_ell_count_.allocated() ? cg_ell_capacity_ : 0;
+      const kernels::ImplicitViscosityView<D> w{cg_rhs_.data(),     cg_diag_.data(),     cg_res_.data(),
+                                                cg_dir_.data(),     cg_adir_.data(),     cg_ell_nbr_.data(),
+                                                cg_ell_coef_.data(), cg_ell_count_.data(), cap,
+                                                n_};
       const index_t* cs = nb_.cell_start();
       const index_t* ce = nb_.cell_end();
       Vec<D, real>* x = Fluid ? p.vel : p.vel_s;
@@ -630,6 +648,16 @@ class GranularSolver {
   DeviceBuffer<kernels::ImplicitViscosityOutcome> cg_outcome_;
   int cg_last_iterations_ = 0;
   int cg_read_interval_ = 0;
+  index_t cg_ell_capacity_ = D == 2 ? 40 : 128;
+  DeviceBuffer<index_t> cg_ell_nbr_, cg_ell_count_;
+  DeviceBuffer<real> cg_ell_coef_;
+  void allocate_implicit_table() {
+    const bool on = (m_.implicit_viscosity || m_.implicit_fluid_viscosity) && cg_ell_capacity_ > 0;
+    const std::size_t cells = on ? std::size_t(n_) * std::size_t(cg_ell_capacity_) : 0;
+    cg_ell_nbr_.resize(cells);
+    cg_ell_coef_.resize(cells);
+    cg_ell_count_.resize(on ? n_ : 0);
+  }
   std::uint64_t cg_queued_iterations_ = 0;
   std::uint64_t cg_total_iterations_ = 0;
   double cg_max_residual_ = 0;
