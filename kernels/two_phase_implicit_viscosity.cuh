@@ -117,8 +117,10 @@ struct ImplicitViscositySetup {
                            rhs += u[b] * k;
                          } else {  // an off-diagonal entry, in the order the operator's search would meet it
                            if (stored < w.capacity) {
-                             w.ell_nbr[stored * w.n + a] = b;
-                             w.ell_coef[stored * w.n + a] = k;
+                             // 64-bit: n * capacity may pass 2^32
+                             const std::size_t slot = std::size_t(stored) * w.n + a;
+                             w.ell_nbr[slot] = b;
+                             w.ell_coef[slot] = k;
                            }
                            ++stored;
                          }
@@ -150,7 +152,10 @@ struct ImplicitViscosityApply {
     Vec<D, real> off = Vec<D, real>::zero();
     if (w.capacity > 0 && w.ell_count[a] <= w.capacity) {  // the stored couplings: same terms, same order
       const index_t c = w.ell_count[a];
-      for (index_t k = 0; k < c; ++k) off += x[w.ell_nbr[k * w.n + a]] * w.ell_coef[k * w.n + a];
+      for (index_t k = 0; k < c; ++k) {
+        const std::size_t slot = std::size_t(k) * w.n + a;
+        off += x[w.ell_nbr[slot]] * w.ell_coef[slot];
+      }
       out[a] = x[a] * w.diag[a] - off;
       return;
     }

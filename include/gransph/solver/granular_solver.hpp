@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdlib>
+#include <iostream>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -654,9 +655,18 @@ class GranularSolver {
   void allocate_implicit_table() {
     const bool on = (m_.implicit_viscosity || m_.implicit_fluid_viscosity) && cg_ell_capacity_ > 0;
     const std::size_t cells = on ? std::size_t(n_) * std::size_t(cg_ell_capacity_) : 0;
-    cg_ell_nbr_.resize(cells);
-    cg_ell_coef_.resize(cells);
-    cg_ell_count_.resize(on ? n_ : 0);
+    try {
+      cg_ell_nbr_.resize(cells);
+      cg_ell_coef_.resize(cells);
+      cg_ell_count_.resize(on ? n_ : 0);
+    } catch (const std::exception& e) {  // the table only saves time: without it the operator searches
+      cg_ell_nbr_.release();
+      cg_ell_coef_.release();
+      cg_ell_count_.release();
+      std::cerr << "note: no memory for the implicit solve's table of " << cg_ell_capacity_
+                << " couplings per particle (" << e.what() << "); solving without it (slower, same result)\n";
+      cg_ell_capacity_ = 0;
+    }
   }
   std::uint64_t cg_queued_iterations_ = 0;
   std::uint64_t cg_total_iterations_ = 0;
