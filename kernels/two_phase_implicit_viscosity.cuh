@@ -165,7 +165,9 @@ struct ImplicitViscosityApply {
     for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s,
                        [&](index_t b, const Vec<D, real>&, real r2) {
                          if (b == a || p.type[b] == kWall || !implicit_unknown<Fluid>(p, g, m, b)) return;
-                         off += x[b] * implicit_pair_coefficient<Fluid>(p, g, m, W, a, b, false, r2, dt);
+                         const real k = implicit_pair_coefficient<Fluid>(p, g, m, W, a, b, false, r2, dt);
+                         if (!(k > real(0))) return;  // as the diagonal and the stored table: the same terms
+                         off += x[b] * k;
                        });
     out[a] = x[a] * w.diag[a] - off;
   }

@@ -25,7 +25,8 @@ constexpr double kU0 = 2e-6;    // mean solid velocity [m/s]
 constexpr double kA = 1e-6;     // wave amplitude [m/s]
 using Feat = Features<2, Phases::two_phase>;
 
-GranularScene<2> shear_box(double nu_max, bool implicit, double nu_f = 1.2e-5, bool implicit_fluid = false) {
+GranularScene<2> shear_box(double nu_max, bool implicit, double nu_f = 1.2e-5, bool implicit_fluid = false,
+                           double amplitude = kA, double mean = kU0) {
   GranularMaterial mat;
   mat.nu_f = nu_f;
   mat.implicit_fluid_viscosity = implicit_fluid;
@@ -45,7 +46,7 @@ GranularScene<2> shear_box(double nu_max, bool implicit, double nu_f = 1.2e-5, b
     for (int i = 0; i < kN; ++i) {
       const Vec<2, real> x{{real((i + 0.5) * kDp), real((j + 0.5) * kDp)}};
       add_two_phase_particle<2>(s.particles, x, kDp * kDp, real(0.58), real(1000));
-      const real u = real(kU0 + kA * std::sin(2 * kPi * x[1] / L));
+      const real u = real(mean + amplitude * std::sin(2 * kPi * x[1] / L));
       s.particles.vel_s.back()[0] = u;
       if (implicit_fluid) s.particles.vel.back()[0] = u;
     }
@@ -211,6 +212,7 @@ TEST(ImplicitViscosity, StoredCouplingsGiveTheSameIterates) {
       GranularSolver<Feat> solver(s.particles, s.domain, s.model, Numerics{});
       solver.set_implicit_stored_couplings(capacities[c]);
       for (int i = 0; i < 12; ++i) solver.step();
+      EXPECT_EQ(solver.implicit_stored_couplings(), capacities[c]);  // the table was there (or not) as asked
       h[c] = solver.snapshot();
       total[c] = solver.implicit_iterations_total();
     }
@@ -224,6 +226,27 @@ TEST(ImplicitViscosity, StoredCouplingsGiveTheSameIterates) {
           ASSERT_EQ(h[0].vel_s[i][k], h[c].vel_s[i][k]) << "particle " << i << ", capacity " << capacities[c];
           ASSERT_EQ(h[0].vel[i][k], h[c].vel[i][k]) << "particle " << i << ", capacity " << capacities[c];
         }
+    }
+  }
+}
+
+// Grains at rest: b = 0 and u = 0 is the solution, so with every read interval the solve ends before its first
+// iteration and leaves the velocities as they were, also when a read interval queues iterations past the stop.
+TEST(ImplicitViscosity, ASolutionAtTheStartTakesNoIteration) {
+  for (int interval : {1, 6, -1}) {
+    auto s = shear_box(1.0, true, 1.2e-5, false, 0.0, 0.0);
+    GranularSolver<Feat> solver(s.particles, s.domain, s.model, Numerics{});
+    solver.set_implicit_read_interval(interval);
+    solver.refresh();
+    const auto before = solver.snapshot();
+    const double nu = 1.0, k = 2 * kPi / (kN * kDp);
+    solver.implicit_viscosity_solve<false>(real(5.0 / (nu * k * k)));
+    const auto after = solver.snapshot();
+    EXPECT_EQ(solver.implicit_iterations(), 0) << "interval " << interval;
+    if (interval == 6) EXPECT_EQ(solver.implicit_iterations_queued(), 6u);  // queued, and they did nothing
+    for (std::size_t i = 0; i < before.size(); ++i) {
+      ASSERT_EQ(before.vel_s[i][0], after.vel_s[i][0]) << "particle " << i << ", interval " << interval;
+      ASSERT_EQ(before.vel_s[i][1], after.vel_s[i][1]) << "particle " << i << ", interval " << interval;
     }
   }
 }

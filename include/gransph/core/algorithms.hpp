@@ -65,7 +65,10 @@ static __global__ void __launch_bounds__(kReduceBlock) reduce_partials_kernel(in
                                                                               T* partial) {
   __shared__ T s[kReduceBlock];
   T acc = init;
-  for (index_t i = blockIdx.x * kReduceBlock + threadIdx.x; i < n; i += gridDim.x * kReduceBlock) acc = op(acc, f(i));
+  const unsigned long long stride = static_cast<unsigned long long>(gridDim.x) * kReduceBlock;  // 64-bit: no wrap
+  for (unsigned long long i = static_cast<unsigned long long>(blockIdx.x) * kReduceBlock + threadIdx.x; i < n;
+       i += stride)
+    acc = op(acc, f(static_cast<index_t>(i)));
   s[threadIdx.x] = acc;
   __syncthreads();
   reduce_block_in_shared(s, op);

@@ -104,7 +104,7 @@ class GranularSolver {
         // measurements; the iterates do not depend on it.
         if (const char* e = std::getenv("GRANSPH_IMPLICIT_COUPLINGS"); e && *e)
           cg_ell_capacity_ = static_cast<index_t>(std::max(0L, std::strtol(e, nullptr, 10)));
-        allocate_implicit_table();
+        // the table itself is allocated at the first solve, after every buffer that cannot do without memory
       }
     }
   }
@@ -149,6 +149,8 @@ class GranularSolver {
     cg_ell_capacity_ = capacity;
     allocate_implicit_table();
   }
+  /// Slots per particle of the implicit solve's coupling table as allocated (0: none, or not yet allocated).
+  index_t implicit_stored_couplings() const { return cg_ell_count_.allocated() ? cg_ell_capacity_ : 0; }
   /// Iterations queued so far (>= implicit_iterations_total(); the excess did nothing).
   std::uint64_t implicit_iterations_queued() const { return cg_queued_iterations_; }
 
@@ -162,6 +164,7 @@ class GranularSolver {
       profile::Scope prof(Fluid ? "stage:implicit_fluid_viscosity" : "stage:implicit_solid_viscosity");
       auto p = store_.view();
       auto g = view();
+      if (!cg_ell_tried_) allocate_implicit_table();
       const index_t cap = cg_ell_count_.allocated() ? cg_ell_capacity_ : 0;
       const kernels::ImplicitViscosityView<D> w{cg_rhs_.data(),     cg_diag_.data(),     cg_res_.data(),
                                                 cg_dir_.data(),     cg_adir_.data(),     cg_ell_nbr_.data(),
@@ -184,8 +187,12 @@ class GranularSolver {
       // is where the last solve stopped (consecutive solves take similar counts), then every ~1/8 of that; on the
       // CPU a read costs nothing, so after every iteration. Iterations queued past the stop do nothing.
       const int mode = cg_read_interval_ != 0 ? cg_read_interval_ : (kBackendIsCuda ? -1 : 1);
-      const int first_read = mode > 0 ? mode : std::max(1, cg_last_iterations_);
-      const int read_every = mode > 0 ? mode : std::max(1, cg_last_iterations_ / 8);
+      // predicted from the last solve of the same velocity (fluid or solid: different systems); after a solve at
+      // the iteration limit, read early rather than queue hundreds of iterations that may do nothing
+      const int last = cg_last_count_[Fluid ? 1 : 0];
+      const int guess = last >= m_.implicit_max_iterations ? std::max(1, last / 8) : last;
+      const int first_read = mode > 0 ? mode : std::max(1, guess);
+      const int read_every = mode > 0 ? mode : std::max(1, guess / 8);
       int active = 1;
       if (mode == 1) cg_active_.copy_out(&active, 0, 1);
       const kernels::ImplicitViscosityApply<Fluid, D> apply_dir{p, g, w, grid_, cs, ce, m_, dt, w.dir, w.adir};
@@ -209,6 +216,7 @@ class GranularSolver {
       const double bnorm = std::sqrt(outcome.bb);
       const double rel = bnorm > 0 ? std::sqrt(rr) / bnorm : 0.0;
       cg_last_iterations_ = it;
+      cg_last_count_[Fluid ? 1 : 0] = it;
       cg_total_iterations_ += static_cast<std::uint64_t>(it);
       if (rel > cg_max_residual_ || rel != rel) cg_max_residual_ = rel;
       // Float round-off bounds what CG can reach; a residual within 10x the tolerance is accepted.
@@ -649,12 +657,26 @@ class GranularSolver {
   DeviceBuffer<kernels::ImplicitViscosityOutcome> cg_outcome_;
   int cg_last_iterations_ = 0;
   int cg_read_interval_ = 0;
+  int cg_last_count_[2] = {0, 0};  // the last solid and fluid solves' iteration counts (the lazy reads' guess)
   index_t cg_ell_capacity_ = D == 2 ? 40 : 128;
   DeviceBuffer<index_t> cg_ell_nbr_, cg_ell_count_;
   DeviceBuffer<real> cg_ell_coef_;
+  bool cg_ell_tried_ = false;
   void allocate_implicit_table() {
+    cg_ell_tried_ = true;
     const bool on = (m_.implicit_viscosity || m_.implicit_fluid_viscosity) && cg_ell_capacity_ > 0;
     const std::size_t cells = on ? std::size_t(n_) * std::size_t(cg_ell_capacity_) : 0;
+#if defined(GRANSPH_BACKEND_CUDA)
+    // Leave half of the free memory to the rest of the run (frames, probes, Thrust's temporaries).
+    std::size_t free_b = 0, total_b = 0;
+    if (on && cudaMemGetInfo(&free_b, &total_b) == cudaSuccess &&
+        cells * (sizeof(index_t) + sizeof(real)) > free_b / 2) {
+      std::cerr << "note: the implicit solve's table of " << cg_ell_capacity_ << " couplings per particle would "
+                << "take more than half of the free GPU memory; solving without it (slower, same result)\n";
+      cg_ell_capacity_ = 0;
+      return;
+    }
+#endif
     try {
       cg_ell_nbr_.resize(cells);
       cg_ell_coef_.resize(cells);
@@ -663,6 +685,9 @@ class GranularSolver {
       cg_ell_nbr_.release();
       cg_ell_coef_.release();
       cg_ell_count_.release();
+#if defined(GRANSPH_BACKEND_CUDA)
+      (void)cudaGetLastError();  // clear the failed allocation, or the next launch check would report it
+#endif
       std::cerr << "note: no memory for the implicit solve's table of " << cg_ell_capacity_
                 << " couplings per particle (" << e.what() << "); solving without it (slower, same result)\n";
       cg_ell_capacity_ = 0;
