@@ -18,7 +18,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from runtime_error_plot import error_panel, pyplot, write_rows
+from runtime_error_plot import error_panel, find_builds, pyplot, save_figure, write_rows
 
 SCHEME = ["--rheology.viscous_scheme", "implicit", "--fluid.viscous_scheme", "implicit",
           "--collisional.in_time_step", "false", "--rheology.nu_max", "10"]
@@ -69,19 +69,14 @@ def main() -> int:
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    builds = []
-    for spec in a.build:
-        label, _, d = spec.partition("=")
-        exe = Path(d) / "problems" / "poiseuille_bedload" / "gransph_poiseuille_bedload"
-        if not exe.exists():
-            print(f"error: {exe} not found", file=sys.stderr)
-            return 2
-        builds.append((label, exe))
+    builds = find_builds(a.build, "problems/poiseuille_bedload/gransph_poiseuille_bedload")
+    if builds is None:
+        return 2
     rows = []
     for dp in sorted(a.dp, reverse=True):  # coarse first; the builds of one spacing side by side
         tmps = [tempfile.TemporaryDirectory() for _ in builds]
-        procs = [start(exe, a.case, dp, a.t_end, t.name) for (_, exe), t in zip(builds, tmps)]
-        for (label, _), (argv, proc), t in zip(builds, procs, tmps):
+        procs = [start(exe, a.case, dp, a.t_end, t.name) for (_, exe, _), t in zip(builds, tmps)]
+        for (label, _, _), (argv, proc), t in zip(builds, procs, tmps):
             r = finish(argv, proc, t.name, a.average)
             t.cleanup()
             r.update(build=label, dp=dp)
@@ -103,9 +98,7 @@ def main() -> int:
     error_panel(ax, rows, [b[0] for b in builds], "err_fluid", lambda r: f"{r['dp'] * 1e3:g} mm")
     ax.set_ylabel("relative L2 error of u_f, fluid layer (vs Ouriemi)")
     ax.set_title(f"bed load ({a.case}) at t = {a.t_end} s: run time against error")
-    fig.tight_layout()
-    fig.savefig(out / f"{name}.png", dpi=120)
-    print(f"wrote {out / (name + '.csv')} and .png")
+    save_figure(fig, out, name)
     return 0
 
 

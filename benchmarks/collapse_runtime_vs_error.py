@@ -18,7 +18,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from runtime_error_plot import error_panel, pyplot, write_rows
+from runtime_error_plot import error_panel, find_builds, pyplot, save_figure, write_rows
 
 
 def read_series(path: Path):
@@ -65,15 +65,9 @@ def main() -> int:
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    builds = []
-    for spec in a.build:
-        label, _, rest = spec.partition("=")
-        d, _, extra = rest.partition("::")
-        exe = Path(d) / "problems" / "column_collapse" / "gransph_column_collapse"
-        if not exe.exists():
-            print(f"error: {exe} not found", file=sys.stderr)
-            return 2
-        builds.append((label, exe, extra.split()))
+    builds = find_builds(a.build, "problems/column_collapse/gransph_column_collapse", extras=True)
+    if builds is None:
+        return 2
     rows = []
     for dp in sorted(a.dp, reverse=True):  # coarse first; each spacing with every build in turn
         for label, exe, extra in builds:
@@ -103,9 +97,7 @@ def main() -> int:
         ax.set_ylabel(f"relative difference from {ref['build']} at {ref['dp'] * 1e3:g} mm")
         ax.set_title(title)
     fig.suptitle(f"{a.configuration} column collapse: run time against error ({a.threads} thread(s))")
-    fig.tight_layout()
-    fig.savefig(out / f"{name}.png", dpi=120)
-    print(f"wrote {out / (name + '.csv')} and .png")
+    save_figure(fig, out, name)
     return 0
 
 

@@ -1,7 +1,31 @@
-"""Shared by the run-time-against-error scripts (runtime_vs_error.py, collapse_runtime_vs_error.py): the CSV
-writer and the log-log panel of error against wall time, one line per build."""
+"""Shared by the run-time-against-error scripts (runtime_vs_error.py, collapse_runtime_vs_error.py,
+bedload_runtime_vs_error.py): the --build specs, the CSV writer, the log-log panel of error against wall time (one
+line per build) and the figure's saving."""
 import csv
+import sys
 from pathlib import Path
+
+
+def find_builds(specs, exe_rel: str, extras: bool = False):
+    """--build specs LABEL=DIR (with extras: LABEL=DIR[::extra driver arguments]) -> [(label, exe, [extra args])],
+    exe = DIR/exe_rel; None, with a message naming it, when an executable is missing."""
+    builds = []
+    for spec in specs:
+        label, _, rest = spec.partition("=")
+        d, _, extra = rest.partition("::") if extras else (rest, "", "")
+        exe = Path(d) / exe_rel
+        if not exe.exists():
+            print(f"error: {exe} not found", file=sys.stderr)
+            return None
+        builds.append((label, exe, extra.split()))
+    return builds
+
+
+def save_figure(fig, out: Path, name: str):
+    """Lays out and writes fig as out/name.png, and says where the CSV and the figure are."""
+    fig.tight_layout()
+    fig.savefig(out / f"{name}.png", dpi=120)
+    print(f"wrote {out / (name + '.csv')} and .png")
 
 
 def write_rows(path: Path, rows, fields, comment=None):

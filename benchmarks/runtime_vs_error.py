@@ -14,7 +14,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from runtime_error_plot import error_panel, pyplot, write_rows
+from runtime_error_plot import error_panel, find_builds, pyplot, save_figure, write_rows
 
 
 def run_one(exe: Path, across: int, t_end: float, threads: int):
@@ -47,17 +47,12 @@ def main() -> int:
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
-    builds = []
-    for spec in a.build:
-        label, _, d = spec.partition("=")
-        exe = Path(d) / "problems" / "poiseuille" / "gransph_poiseuille"
-        if not exe.exists():
-            print(f"error: {exe} not found", file=sys.stderr)
-            return 2
-        builds.append((label, exe))
+    builds = find_builds(a.build, "problems/poiseuille/gransph_poiseuille")
+    if builds is None:
+        return 2
     # Interleaved (each resolution with every build in turn), so a change of the machine's load biases no build.
     for n in a.across:
-        for label, exe in builds:
+        for label, exe, _ in builds:
             r = run_one(exe, n, a.t_end, a.threads)
             r.update(build=label, across=n)
             rows.append(r)
@@ -73,9 +68,7 @@ def main() -> int:
     error_panel(ax, rows, dict.fromkeys(r["build"] for r in rows), "l2_error", lambda r: f"{r['across']}")
     ax.set_ylabel("relative L2 error of u (Poiseuille, series solution)")
     ax.set_title(f"Poiseuille flow to t = {a.t_end} s (labels: particles across)")
-    fig.tight_layout()
-    fig.savefig(out / "poiseuille_runtime_error.png", dpi=120)
-    print(f"wrote {out / 'poiseuille_runtime_error.csv'} and .png")
+    save_figure(fig, out, "poiseuille_runtime_error")
     return 0
 
 
