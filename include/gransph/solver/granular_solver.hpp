@@ -165,7 +165,7 @@ class GranularSolver {
       auto p = store_.view();
       auto g = view();
       if (!cg_ell_tried_) allocate_implicit_table();
-      const index_t cap = cg_ell_count_.allocated() ? cg_ell_capacity_ : 0;
+      const index_t cap = implicit_stored_couplings();
       const kernels::ImplicitViscosityView<D> w{cg_rhs_.data(),     cg_diag_.data(),     cg_res_.data(),
                                                 cg_dir_.data(),     cg_adir_.data(),     cg_ell_nbr_.data(),
                                                 cg_ell_coef_.data(), cg_ell_count_.data(), cap,
