@@ -9,6 +9,9 @@
 #   hold     the settled loose deposit held for HOLD_STEPS steps: resumed from the checkpoint carried in
 #            runs-hold/deposit-6mm (settled on the CPU), stopped by SIGINT after HOLD_SHARE s at most; analysed with
 #            validation/long_run/analyse_long_run.py --from (the hold only) and frame_speeds.py;
+#   abbench  A/B of an environment setting on one binary with gransph_bench (AB_CASE, AB_SETS, AB_ENV; default: the
+#            implicit solve's stored couplings, GRANSPH_IMPLICIT_COUPLINGS=0 against the table, the 2 mm collapse with
+#            the implicit scheme), each side with its per-stage profile; records in $OUT/abbench.{json,csv};
 #   collapse validation/device/collapse_runs.sh SERIAL=1 with COLLAPSE_RUNS, COLLAPSE_SHARE s each (runs/ carried back
 #            as $OUT/collapse/runs.tar.gz for the next call).
 #   PARTS="tests bench hold collapse" BUDGET=560 validation/device/call_hold_and_collapse.sh
@@ -55,6 +58,20 @@ part_bench() {
   tail -15 res/bench.log | tee -a "$OUT/summary.txt"
 }
 
+part_abbench() {
+  local c="${AB_CASE:-column_collapse}"
+  local sets="${AB_SETS:--s scene.dp=0.002 -s rheology.viscous_scheme=implicit -s rheology.nu_max=10}"
+  local envs="${AB_ENV:-GRANSPH_IMPLICIT_COUPLINGS=0}"
+  for side in A B; do
+    local e=""; [ "$side" = A ] && e="$envs"
+    # shellcheck disable=SC2086
+    env $e timeout 150 "$B/benchmarks/gransph_bench" -c "$c" $sets --steps "${AB_STEPS:-200}" --warmup 20 \
+      --repeats 3 --label "${e:-default}" --json "$OUT/abbench.json" --csv "$OUT/abbench.csv" > "res/ab-$side.log" 2>&1
+    log "abbench $side (${e:-default}) rc $?: $(grep -iE 'ms/step|median' "res/ab-$side.log" | head -3 | tr '\n' ' ' | cut -c1-300)"
+  done
+  cp res/ab-*.log "$OUT/" 2>/dev/null
+}
+
 part_hold() {
   share=$(( $(left) - 40 ))
   [ "$share" -gt "$HOLD_SHARE" ] && share=$HOLD_SHARE
@@ -99,8 +116,8 @@ part_collapse() {
 
 for part in $PARTS; do
   case $part in
-    tests|bench|hold|collapse) "part_$part" ;;
-    *) log "unknown part '$part' (tests, bench, hold, collapse)" ;;
+    tests|bench|abbench|hold|collapse) "part_$part" ;;
+    *) log "unknown part '$part' (tests, bench, abbench, hold, collapse)" ;;
   esac
 done
 log "done in $(now) s"
