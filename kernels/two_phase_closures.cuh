@@ -6,6 +6,7 @@
 #include "gransph/neighbours/cell_grid.hpp"
 #include "gransph/solver/granular_model.hpp"
 #include "gransph/solver/particles.hpp"
+#include "pair_state.cuh"
 
 namespace gransph::kernels {
 
@@ -23,7 +24,23 @@ struct GranularView {
   Vec<D, real>* acc_s;      ///< explicit solid acceleration (no drag)
   Vec<D, real>* vel_s_ghost;  ///< wall particles: no-slip ghost of the solid velocity
   real* dsolid;      ///< dPhi/dt [m^D/s]
+  PairState<D>* pair;  ///< two-phase: packed neighbour records (pair_state.cuh), or null (read field by field)
 };
+
+/// Neighbour b's record as the two-phase neighbour loops read it: from the packed records the state pass wrote, or,
+/// without them, field by field (the same values; for the A/B of numerics.pair_records).
+template <int D>
+GRANSPH_INLINE PairState<D> pair_state_of(const ParticleView<D>& p, const GranularView<D>& g, index_t b) {
+  if (g.pair) return g.pair[b];
+  PairState<D> s;
+  s.m = p.type[b] == static_cast<std::uint8_t>(ParticleType::wall) ? -p.mass[b] : p.mass[b];
+  s.rho = p.rho[b];
+  s.p = p.pressure[b];
+  s.phi = g.phi_s[b];
+  s.uf = p.vel[b];
+  s.us = p.vel_s[b];
+  return s;
+}
 
 /// Norm ||S|| = sqrt(S:S/2) of the deviatoric strain rate of a velocity gradient (3D convention: in 2D the
 /// out-of-plane component of the deviator, -(div u)/3, is included).
@@ -76,6 +93,8 @@ struct TwoPhaseState {
   GRANSPH_HD void operator()(index_t a) const {
     if (p.type[a] == static_cast<std::uint8_t>(ParticleType::wall)) {
       g.phi_s[a] = 0;
+      // rho and p of a wall are rewritten by GranularWallsA, before any neighbour loop reads them
+      if (g.pair) g.pair[a] = PairState<D>{-p.mass[a], p.rho[a], p.pressure[a], real(0), p.vel[a], p.vel_s[a]};
       return;
     }
     const real V = p.mass[a] / p.rho[a];
@@ -84,7 +103,9 @@ struct TwoPhaseState {
     g.phi_s[a] = phi;
     const real rf = p.rho[a] / (real(1) - phi);
     g.rho_f[a] = rf;
-    p.pressure[a] = m.eos.pressure(rf);
+    const real pf = m.eos.pressure(rf);
+    p.pressure[a] = pf;
+    if (g.pair) g.pair[a] = PairState<D>{p.mass[a], p.rho[a], pf, phi, p.vel[a], p.vel_s[a]};
   }
 };
 
@@ -113,20 +134,27 @@ struct GranularStrain {
     Mat<D, real> gs = Mat<D, real>::zero(), gf = Mat<D, real>::zero();
     for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
-      const bool wall_b = p.type[b] == kWall;
-      const real Vb = p.mass[b] / p.rho[b];
-      const Vec<D, real> gw = r * W.F(sqrt(r2));
+      bool wall_b;
+      real Vb, phib;
       Vec<D, real> usb, ufb;
-      if (wall_b) {
-        usb = TwoPhase ? g.vel_s_ghost[b] : p.vel_ghost[b];
-        ufb = p.vel_ghost[b];
+      if constexpr (TwoPhase) {  // one record per neighbour (pair_state.cuh)
+        const PairState<D> nb = pair_state_of(p, g, b);
+        wall_b = nb.wall();
+        Vb = nb.mass() / nb.rho;
+        phib = nb.phi;
+        usb = wall_b ? g.vel_s_ghost[b] : nb.us;
+        ufb = wall_b ? p.vel_ghost[b] : nb.uf;
       } else {
-        usb = TwoPhase ? p.vel_s[b] : p.vel[b];
-        ufb = p.vel[b];
+        wall_b = p.type[b] == kWall;
+        Vb = p.mass[b] / p.rho[b];
+        phib = g.phi_s[b];
+        usb = wall_b ? p.vel_ghost[b] : p.vel[b];
+        ufb = usb;
       }
+      const Vec<D, real> gw = r * W.F(sqrt(r2));
       // The grain strain rate is measured between grain-bearing particles (and walls): a grain-free neighbour's
       // "solid velocity" is the fluid's, and counting it would load the bed surface with the fluid's shear.
-      if (!TwoPhase || wall_b || g.phi_s[b] > m.phi_tiny) {
+      if (!TwoPhase || wall_b || phib > m.phi_tiny) {
         const Vec<D, real> dus = (usb - usa) * Vb;
         for (int i = 0; i < D; ++i)
           for (int j = 0; j < D; ++j) gs(i, j) += dus[i] * gw[j];

@@ -45,7 +45,6 @@ struct GranularRates {
   }
 
   GRANSPH_HD void two_phase(index_t a, const Lanes& L) const {
-    constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
     const Vec<D, real> xa = p.pos[a];
@@ -61,13 +60,14 @@ struct GranularRates {
     Vec<D, real> G = Vec<D, real>::zero(), af = Vec<D, real>::zero(), as = Vec<D, real>::zero();
     for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
-      const bool wall_b = p.type[b] == kWall;
+      const PairState<D> nb = pair_state_of(p, g, b);  // one record per neighbour (pair_state.cuh)
+      const bool wall_b = nb.wall();
       const real F = W.F(sqrt(r2));
       const Vec<D, real> gw = r * F;
-      const real mb = p.mass[b], rtb = p.rho[b], Vb = mb / rtb;
-      const Vec<D, real> ufb = p.vel[b];
+      const real mb = nb.mass(), rtb = nb.rho, Vb = mb / rtb;
+      const Vec<D, real> ufb = nb.uf;
       drho += rta * Vb * dot(ufa - ufb, gw);
-      G += gw * (Vb * (pa + p.pressure[b]));
+      G += gw * (Vb * (pa + nb.p));
       const Vec<D, real> ufb_v = wall_b ? p.vel_ghost[b] : ufb;
       const real eta_fb = wall_b ? rtb * m.nu_f : g.eta_f[b];
       if (!m.implicit_fluid_viscosity) af += (ufa - ufb_v) * (mb * (eta_fa + eta_fb) * F / (rta * rtb));
@@ -77,12 +77,12 @@ struct GranularRates {
           if (m.delta_hydrostatic) d -= rho0 * dot(m.gravity, r) * inv_c02;
           drho += (real(1) - phia) * m.delta * m.h * c0 * Vb * real(2) * d * F;
         }
-        const Vec<D, real> qb = (p.vel_s[b] - ufb) * g.phi_s[b];
-        dphi += solid_pair_flux(Va * Vb * dot(qa + qb, gw), phia, g.phi_s[b], m.phi_donor);
+        const Vec<D, real> qb = (nb.us - ufb) * nb.phi;
+        dphi += solid_pair_flux(Va * Vb * dot(qa + qb, gw), phia, nb.phi, m.phi_donor);
       }
       if (solid_a) {
-        const Vec<D, real> usb = wall_b ? g.vel_s_ghost[b] : p.vel_s[b];
-        if (!wall_b) as -= (p.vel_s[b] - usa) * (Vb * dot(wa, gw));
+        const Vec<D, real> usb = wall_b ? g.vel_s_ghost[b] : nb.us;
+        if (!wall_b) as -= (nb.us - usa) * (Vb * dot(wa, gw));
         as -= gw * (Vb * (g.p_s[b] - psa));
         // Harmonic mean: the grain stress acts between grain-bearing particles only, so a neighbour without
         // grains (eta_s = 0, u_s = u_f) does not drag the bed along with the fluid. Equals eta_a + eta_b when equal.

@@ -66,6 +66,10 @@ struct GranularWallsA {
         p.rho[a] = m.eos.rho0;
       }
     }
+    if (TwoPhase && g.pair && L.lane == 0) {  // the wall's record (written by the state pass) gets the new rho and p
+      g.pair[a].rho = p.rho[a];
+      g.pair[a].p = p.pressure[a];
+    }
   }
 };
 

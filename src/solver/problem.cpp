@@ -42,6 +42,10 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
                "run the wall passes over a list of the wall particles: on, off (over all particles, the reference) or "
                "auto (on when walls are at most a quarter of the particles)",
                {"auto", "on", "off"});
+  p.add_bool("gpu.pair_records", true,
+             "two-phase scenes: pack what the neighbour loops read of a neighbour (mass, density, pressure, phi_s, "
+             "both velocities) into one record per particle, loaded whole (same results; also used on the CPU; see "
+             "docs/performance.md)");
   p.add_string("sph.rebuild", "skin",
                "when to rebuild the neighbour lists: skin (displacement check) or always (every step)", {"skin", "always"});
   p.add_string("wall.model", "adami", "wall treatment: adami (dummy particles, Adami et al. 2012) or dynamic",
@@ -83,6 +87,7 @@ Numerics numerics_from(const ParamSet& p) {
   n.wall_lanes = static_cast<int>(p.integer("gpu.wall_lanes"));
   const std::string wl = p.string("gpu.wall_list");
   n.wall_list = wl == "auto" ? -1 : (wl == "on" ? 1 : 0);
+  n.pair_records = p.boolean("gpu.pair_records");
   auto check_lanes = [](const char* key, int value, bool zero_is_auto) {
     if (zero_is_auto && value == 0) return;
     if (!valid_lane_count(value))

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 
 #include "column_collapse_scene.hpp"
 #include "gransph/solver/granular_solver.hpp"
@@ -105,4 +106,38 @@ TEST(ColumnCollapse, DenseStepIsNotSetByTheDilatancySlope) {
   EXPECT_NEAR(without.solid_ke, with.solid_ke, 0.1 * with.solid_ke);
   EXPECT_LT(without.p_min, -50.0);
   EXPECT_NEAR(without.p_min, with.p_min, 0.25 * std::fabs(with.p_min));
+}
+
+// The packed neighbour records (numerics.pair_records, kernels/pair_state.cuh) hold copies of the fields the strain
+// and rates passes read, so the run is the same to the bit with and without them: the loose column with the
+// contraction term, turbulence and walls, through a neighbour rebuild.
+TEST(ColumnCollapse, PairRecordsGiveTheSameState) {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  auto built = build_column_collapse(c);
+  Numerics with, without;
+  with.pair_records = true;
+  without.pair_records = false;
+  Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
+  Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
+  EXPECT_TRUE(a.pair_records());
+  EXPECT_FALSE(b.pair_records());
+  for (int k = 0; k < 300; ++k) {
+    a.step();
+    b.step();
+  }
+  EXPECT_GT(a.neighbour_builds(), 1u);
+  const auto x = a.snapshot(), y = b.snapshot();
+  ASSERT_EQ(x.size(), y.size());
+  auto same = [](const auto& u, const auto& v) {
+    return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
+  };
+  EXPECT_TRUE(same(x.pos, y.pos));
+  EXPECT_TRUE(same(x.vel, y.vel));
+  EXPECT_TRUE(same(x.vel_s, y.vel_s));
+  EXPECT_TRUE(same(x.rho, y.rho));
+  EXPECT_TRUE(same(x.pressure, y.pressure));
+  EXPECT_TRUE(same(x.solid_volume, y.solid_volume));
+  EXPECT_EQ(a.dt(), b.dt());
+  EXPECT_GT(a.diagnostics().max_speed_solid, 1e-3);  // the column is moving: the comparison is not of a state at rest
 }

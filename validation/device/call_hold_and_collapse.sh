@@ -9,9 +9,10 @@
 #   hold     the settled loose deposit held for HOLD_STEPS steps: resumed from the checkpoint carried in
 #            runs-hold/deposit-6mm (settled on the CPU), stopped by SIGINT after HOLD_SHARE s at most; analysed with
 #            validation/long_run/analyse_long_run.py --from (the hold only) and frame_speeds.py;
-#   abbench  A/B of an environment setting on one binary with gransph_bench (AB_CASE, AB_SETS, AB_ENV; default: the
-#            implicit solve's stored couplings, GRANSPH_IMPLICIT_COUPLINGS=0 against the table, the 2 mm collapse with
-#            the implicit scheme), each side with its per-stage profile; records in $OUT/abbench.{json,csv};
+#   abbench  A/B on one binary with gransph_bench: side A with AB_ENV in the environment and the overrides AB_SET_A,
+#            side B the defaults, for each of AB_CASES (default: the implicit solve's stored couplings,
+#            GRANSPH_IMPLICIT_COUPLINGS=0 against the table, on the 2 mm collapse with the implicit scheme), each with
+#            its per-stage profile; records in $OUT/abbench.{json,csv};
 #   collapse validation/device/collapse_runs.sh SERIAL=1 with COLLAPSE_RUNS, COLLAPSE_SHARE s each (runs/ carried back
 #            as $OUT/collapse/runs.tar.gz for the next call).
 #   PARTS="tests bench hold collapse" BUDGET=560 validation/device/call_hold_and_collapse.sh
@@ -59,15 +60,28 @@ part_bench() {
 }
 
 part_abbench() {
-  local c="${AB_CASE:-column_collapse}"
-  local sets="${AB_SETS:--s scene.dp=0.002 -s rheology.viscous_scheme=implicit -s rheology.nu_max=10}"
-  local envs="${AB_ENV:-GRANSPH_IMPLICIT_COUPLINGS=0}"
-  for side in A B; do
-    local e=""; [ "$side" = A ] && e="$envs"
-    # shellcheck disable=SC2086
-    env $e timeout 150 "$B/benchmarks/gransph_bench" -c "$c" $sets --steps "${AB_STEPS:-200}" --warmup 20 \
-      --repeats 3 --label "${e:-default}" --json "$OUT/abbench.json" --csv "$OUT/abbench.csv" > "res/ab-$side.log" 2>&1
-    log "abbench $side (${e:-default}) rc $?: $(grep -iE 'ms/step|median' "res/ab-$side.log" | head -3 | tr '\n' ' ' | cut -c1-300)"
+  # AB_CASES: "case:override,override;case:..." (default the implicit 2 mm collapse); side A adds AB_ENV to the
+  # environment and AB_SET_A (overrides, comma-separated) to every case; side B runs the binary's defaults.
+  local cases="${AB_CASES:-column_collapse:scene.dp=0.002,rheology.viscous_scheme=implicit,rheology.nu_max=10}"
+  local envs="${AB_ENV-GRANSPH_IMPLICIT_COUPLINGS=0}"
+  local seta="${AB_SET_A:-}"
+  local IFS_OLD="$IFS"; IFS=';'; read -r -a list <<< "$cases"; IFS="$IFS_OLD"
+  for spec in "${list[@]}"; do
+    local c="${spec%%:*}" o="${spec#*:}"
+    local sets=""; for kv in ${o//,/ }; do sets="$sets -s $kv"; done
+    for side in A B; do
+      local e="" sa=""
+      if [ "$side" = A ]; then
+        e="$envs"; for kv in ${seta//,/ }; do sa="$sa -s $kv"; done
+      fi
+      local label="${e:+$e }${seta:+$seta}"; [ "$side" = B ] && label="default"
+      # shellcheck disable=SC2086
+      env $e timeout 150 "$B/benchmarks/gransph_bench" -c "$c" $sets $sa --steps "${AB_STEPS:-200}" --warmup 20 \
+        --repeats 3 --label "$label" --json "$OUT/abbench.json" --csv "$OUT/abbench.csv" > "res/ab-now.log" 2>&1
+      local rc=$?
+      cat res/ab-now.log >> "res/ab-$side.log"
+      log "abbench $c ($o) $side ($label) rc $rc: $(grep -E 'ms/step \(|error' res/ab-now.log | tail -1 | cut -c1-220)"
+    done
   done
   cp res/ab-*.log "$OUT/" 2>/dev/null
 }

@@ -53,6 +53,9 @@ struct Numerics {
   int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n)
   int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
   int wall_list = -1;  ///< 1: wall passes over the wall list; 0: over all particles (the reference); -1: auto
+  /// Two-phase: the state pass packs what the neighbour loops read of a neighbour into one record per particle
+  /// (kernels/pair_state.cuh; same results, 32 B more per particle in 2D); false reads the fields one by one.
+  bool pair_records = true;
   /// With a fixed dt, steps between evaluations of the adaptive limit (only reported then: one reduction and one
   /// host round trip saved on the others).
   int fixed_dt_check_interval = 16;

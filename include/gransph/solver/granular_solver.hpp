@@ -86,6 +86,7 @@ class GranularSolver {
       }
       acc_s_.resize(n_);
       vel_s_ghost_.resize(n_);
+      if (num_.pair_records) pair_.resize(n_);  // filled by every state pass before it is read
       fill(acc_s_, Vec<D, real>::zero());
       fill(vel_s_ghost_, Vec<D, real>::zero());
       if (m_.implicit_viscosity || m_.implicit_fluid_viscosity) {  // CG work vectors, only when used
@@ -151,6 +152,8 @@ class GranularSolver {
   }
   /// Slots per particle of the implicit solve's coupling table as allocated (0: none, or not yet allocated).
   index_t implicit_stored_couplings() const { return cg_ell_count_.allocated() ? cg_ell_capacity_ : 0; }
+  /// True when the neighbour loops read the packed records (numerics.pair_records, two-phase scenes).
+  bool pair_records() const { return pair_.allocated(); }
   /// Iterations queued so far (>= implicit_iterations_total(); the excess did nothing).
   std::uint64_t implicit_iterations_queued() const { return cg_queued_iterations_; }
 
@@ -529,7 +532,8 @@ class GranularSolver {
   kernels::GranularView<D> view() {
     return kernels::GranularView<D>{phi_s_.data(),  rho_f_.data(),    p_s_.data(),    eta_f_.data(),
                                     eta_s_.data(),  gammadot_.data(), sound2_.data(), nu_dt_.data(),
-                                    acc_s_.data(),  vel_s_ghost_.data(), dsolid_.data()};
+                                    acc_s_.data(),  vel_s_ghost_.data(), dsolid_.data(),
+                                    pair_.data()};
   }
   void rebuild_neighbours() {
     profile::Scope prof("stage:neighbours");
@@ -648,6 +652,7 @@ class GranularSolver {
   index_t n_ = 0;
   DeviceBuffer<real> phi_s_, rho_f_, p_s_, eta_f_, eta_s_, gammadot_, sound2_, nu_dt_, dsolid_;
   DeviceBuffer<Vec<D, real>> acc_s_, vel_s_ghost_;
+  DeviceBuffer<kernels::PairState<D>> pair_;  // two-phase with numerics.pair_records: the neighbour loops' records
   DeviceBuffer<Vec<D, real>> cg_rhs_, cg_res_, cg_dir_, cg_adir_;  // implicit solid viscosity only
   DeviceBuffer<real> cg_diag_;
   // The conjugate-gradient scalars of a solve, on the device (kernels::ImplicitViscosityControl).
