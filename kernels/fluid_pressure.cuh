@@ -5,20 +5,39 @@
 #include "gransph/neighbours/cell_grid.hpp"
 #include "gransph/solver/fluid_model.hpp"
 #include "gransph/solver/particles.hpp"
+#include "pair_state.cuh"
 
 namespace gransph::kernels {
 
 /// p_a from the Tait EOS for fluid particles (and for dynamic boundary particles).
+/// With pair records, also writes every particle's record, walls included: AdamiWallState then rewrites an Adami
+/// wall's density and pressure, but its loop must already see every wall as one (after a re-sort a slot may hold
+/// another particle's record).
 template <int D>
 struct EosPressure {
   ParticleView<D> p;
   TaitEos eos;
   bool walls_too;
+  FluidPairState<D>* pair = nullptr;
   GRANSPH_HD void operator()(index_t a) const {
-    if (p.type[a] == static_cast<std::uint8_t>(ParticleType::wall) && !walls_too) return;
-    p.pressure[a] = eos.pressure(p.rho[a]);
+    const bool wall = p.type[a] == static_cast<std::uint8_t>(ParticleType::wall);
+    real pa = p.pressure[a];
+    if (!wall || walls_too) {
+      pa = eos.pressure(p.rho[a]);
+      p.pressure[a] = pa;
+    }
+    if (pair) pair[a] = FluidPairState<D>{wall ? -p.mass[a] : p.mass[a], p.rho[a], pa, p.vel[a]};
   }
 };
+
+/// Neighbour b's record: from the packed records, or field by field (the same values).
+template <int D>
+GRANSPH_INLINE FluidPairState<D> fluid_pair_state_of(const ParticleView<D>& p, const FluidPairState<D>* pair,
+                                                     index_t b) {
+  if (pair) return pair[b];
+  return FluidPairState<D>{p.type[b] == static_cast<std::uint8_t>(ParticleType::wall) ? -p.mass[b] : p.mass[b],
+                           p.rho[b], p.pressure[b], p.vel[b]};
+}
 
 /// Adami et al. (2012) wall state: p_w = (sum_f p_f W + (g - a_w) . sum_f rho_f r_wf W) / sum_f W, the wall density
 /// from the inverse EOS, and the no-slip ghost velocity 2 u_w - (sum_f u_f W / sum_f W). Fixed walls: a_w = 0.
@@ -35,6 +54,7 @@ struct AdamiWallState {
   TaitEos eos;
   Vec<D, real> gravity;
   bool no_tension;
+  FluidPairState<D>* pair = nullptr;  ///< records (EosPressure); this wall's density and pressure are rewritten
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     if (p.type[a] != static_cast<std::uint8_t>(ParticleType::wall)) return;
     const Vec<D, real> xa = p.pos[a];
@@ -42,12 +62,13 @@ struct AdamiWallState {
     Vec<D, real> srw = Vec<D, real>::zero(), svw = Vec<D, real>::zero();
     const real s = kernel.support();
     for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
-      if (p.type[b] == static_cast<std::uint8_t>(ParticleType::wall)) return;
+      const FluidPairState<D> nb = fluid_pair_state_of(p, pair, b);
+      if (nb.wall()) return;
       const real w = kernel.W(sqrt(r2));
       sw += w;
-      spw += p.pressure[b] * w;
-      srw += r * (p.rho[b] * w);
-      svw += p.vel[b] * w;
+      spw += nb.p * w;
+      srw += r * (nb.rho * w);
+      svw += nb.v * w;
     });
     sw = lane_sum(L, sw);
     spw = lane_sum(L, spw);
@@ -64,6 +85,10 @@ struct AdamiWallState {
       p.pressure[a] = eos.p_background;
       p.rho[a] = eos.rho0;
       p.vel_ghost[a] = uw;
+    }
+    if (pair && L.lane == 0) {
+      pair[a].rho = p.rho[a];
+      pair[a].p = p.pressure[a];
     }
   }
 };

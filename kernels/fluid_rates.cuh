@@ -5,6 +5,7 @@
 #include "gransph/neighbours/cell_grid.hpp"
 #include "gransph/solver/fluid_model.hpp"
 #include "gransph/solver/particles.hpp"
+#include "fluid_pressure.cuh"
 
 namespace gransph::kernels {
 
@@ -25,6 +26,7 @@ struct FluidRates {
   const index_t* cell_start;
   const index_t* cell_end;
   FluidModel<D> m;
+  const FluidPairState<D>* pair = nullptr;  ///< packed neighbour records (EosPressure, AdamiWallState), or null
 
   /// A team of lanes (lanes.hpp) shares the neighbour sums of particle a.
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
@@ -59,13 +61,14 @@ struct FluidRates {
     const real mua = rhoa * m.nu;
     for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
-      const bool wall_b = p.type[b] == kWall;
+      const FluidPairState<D> nb = fluid_pair_state_of(p, pair, b);  // one record per neighbour (pair_state.cuh)
+      const bool wall_b = nb.wall();
       const real rr = sqrt(r2);
       const real F = W.F(rr);
       const Vec<D, real> gw = r * F;
-      const real mb = p.mass[b];
-      const real rhob = p.rho[b];
-      const Vec<D, real> vb = p.vel[b];
+      const real mb = nb.mass();
+      const real rhob = nb.rho;
+      const Vec<D, real> vb = nb.v;
       const Vec<D, real> vb_visc = (wall_b && m.wall_model == WallModel::adami) ? p.vel_ghost[b] : vb;
       // Continuity.
       drho += mb * dot(va - vb, gw);
@@ -75,7 +78,7 @@ struct FluidRates {
         drho += m.delta * m.h * c0 * (mb / rhob) * real(2) * drho_ab * F;
       }
       // Pressure.
-      const real pb = p.pressure[b];
+      const real pb = nb.p;
       acc -= gw * (mb * (pa_rho2 + pb / (rhob * rhob)));
       // Laminar viscosity (Morris et al. 1997).
       const Vec<D, real> vab = va - vb_visc;

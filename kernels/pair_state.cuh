@@ -26,4 +26,17 @@ struct alignas(16) PairState {
   GRANSPH_INLINE real mass() const { return m < real(0) ? -m : m; }
 };
 
+/// The single-phase fluid's record (FluidRates, AdamiWallState): mass (negative for walls), density, pressure and
+/// velocity; 32 B in 2D and 3D in float. Written by EosPressure (fluid and dynamic-boundary particles) and
+/// AdamiWallState (Adami walls).
+template <int D>
+struct alignas(16) FluidPairState {
+  real m;    ///< mass, negative for wall particles
+  real rho;  ///< density
+  real p;    ///< pressure
+  Vec<D, real> v;  ///< velocity (walls: the wall's own; the no-slip ghost is read apart)
+  GRANSPH_INLINE bool wall() const { return m < real(0); }
+  GRANSPH_INLINE real mass() const { return m < real(0) ? -m : m; }
+};
+
 }  // namespace gransph::kernels

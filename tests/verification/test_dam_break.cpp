@@ -2,6 +2,8 @@
 // surge front reaches the far wall at about the time Martin & Moyce's data give.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "dam_break_scene.hpp"
 
 using namespace gransph;
@@ -40,4 +42,36 @@ TEST(DamBreak, RunsStablyAndConservesMass) {
   // t ~ 0.68 s for a = 1 m; the front is sampled every 200 steps (~0.06 s), hence the wide window.
   EXPECT_GT(t_reach, 0.55);
   EXPECT_LT(t_reach, 0.85);
+}
+
+// The packed neighbour records (numerics.pair_records, kernels/pair_state.cuh) are copies of mass, density, pressure
+// and velocity: the surge is the same to the bit with and without them, with Adami walls and with dynamic ones.
+TEST(DamBreak, PairRecordsGiveTheSameState) {
+  for (WallModel wm : {WallModel::adami, WallModel::dynamic}) {
+    DamBreakConfig c;
+    c.dp = 0.05;
+    c.wall_model = wm;
+    auto s = build_dam_break(c);
+    Numerics with, without;
+    with.pair_records = true;
+    without.pair_records = false;
+    FluidSolver<FluidFeatures<2>> a(s.particles, s.domain, s.model, with);
+    FluidSolver<FluidFeatures<2>> b(s.particles, s.domain, s.model, without);
+    EXPECT_TRUE(a.pair_records());
+    EXPECT_FALSE(b.pair_records());
+    while (a.time() < 0.3) {
+      a.step();
+      b.step();
+    }
+    const auto x = a.snapshot(), y = b.snapshot();
+    auto same = [](const auto& u, const auto& v) {
+      return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
+    };
+    EXPECT_TRUE(same(x.pos, y.pos)) << (wm == WallModel::adami ? "adami" : "dynamic");
+    EXPECT_TRUE(same(x.vel, y.vel));
+    EXPECT_TRUE(same(x.rho, y.rho));
+    EXPECT_TRUE(same(x.pressure, y.pressure));
+    EXPECT_GT(a.neighbour_builds(), 1u);
+    EXPECT_GT(a.diagnostics().kinetic_energy, 1.0);  // the surge is moving
+  }
 }

@@ -53,8 +53,9 @@ struct Numerics {
   int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n)
   int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
   int wall_list = -1;  ///< 1: wall passes over the wall list; 0: over all particles (the reference); -1: auto
-  /// Two-phase: the state pass packs what the neighbour loops read of a neighbour into one record per particle
-  /// (kernels/pair_state.cuh; same results, 32 B more per particle in 2D); false reads the fields one by one.
+  /// The pressure pass (single-phase) or the state pass (two-phase) packs what the neighbour loops read of a
+  /// neighbour into one record per particle (kernels/pair_state.cuh; same results, 32 B more per particle, 48 B in
+  /// two-phase 3D); false reads the fields one by one.
   bool pair_records = true;
   /// With a fixed dt, steps between evaluations of the adaptive limit (only reported then: one reduction and one
   /// host round trip saved on the others).
@@ -186,7 +187,11 @@ class FluidSolver {
     resolve_teams(num_, n_, walls);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
+    if (num_.pair_records) pair_.resize(n_);  // written by every pressure update before a neighbour loop reads it
   }
+
+  /// True when the neighbour loops read the packed records (numerics.pair_records).
+  bool pair_records() const { return pair_.allocated(); }
 
   /// Advances the state by one time step.
   void step() {
@@ -413,19 +418,20 @@ class FluidSolver {
   void update_pressure() {
     auto v = store_.view();
     parallel_for("eos_pressure", n_,
-                 kernels::EosPressure<D>{v, model_.eos, model_.wall_model == WallModel::dynamic});
+                 kernels::EosPressure<D>{v, model_.eos, model_.wall_model == WallModel::dynamic, pair_.data()});
     if (model_.wall_model == WallModel::adami) {
       for_walls(walls_, num_, n_, "adami_wall_state",
                 kernels::AdamiWallState<D>{v, grid_, nb_.cell_start(), nb_.cell_end(),
                                            SmoothingKernel<D, real>(model_.kernel, model_.h), model_.eos,
-                                           model_.gravity, num_.wall_no_tension});
+                                           model_.gravity, num_.wall_no_tension, pair_.data()});
     }
   }
   void compute_rates() {
     profile::Scope prof("stage:rates");
     update_pressure();
     parallel_for_lanes("fluid_rates", n_, num_.lanes,
-                       kernels::FluidRates<D>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_});
+                       kernels::FluidRates<D>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_,
+                                              pair_.data()});
   }
   void choose_dt() {
     if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps
@@ -483,6 +489,7 @@ class FluidSolver {
   ParticleStore<Feat> store_;
   NeighbourMaintenance<D> nb_;
   WallList walls_;
+  DeviceBuffer<kernels::FluidPairState<D>> pair_;  // numerics.pair_records: the neighbour loops' records
   index_t n_ = 0;
   double time_ = 0, dt_ = 0, dt_adaptive_ = 0;
   std::uint64_t steps_ = 0;
