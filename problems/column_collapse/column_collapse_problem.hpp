@@ -4,6 +4,7 @@
 /// kinetic energy of each phase; profile_t*.csv: the granular surface at chosen times).
 #pragma once
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <ostream>
@@ -20,7 +21,7 @@ namespace gransph::problems {
 class ColumnCollapseProblem : public Problem {
  public:
   static constexpr bool supports_2d = true;
-  static constexpr bool supports_3d = false;
+  static constexpr bool supports_3d = true;  // a slab of the flume, periodic across its width (scene.dim 3)
   /// Two-phase with Smagorinsky turbulence and dilatancy (set turbulence.Cs = 0 or dilatancy.c1K = 0 at run time to
   /// switch them off; the compiled kernels keep the terms).
   template <int D>
@@ -30,7 +31,8 @@ class ColumnCollapseProblem : public Problem {
   std::string description() const override {
     return "Submerged granular column collapse (Rondon et al. 2011; the paper's section 5), loose or dense "
            "(scene.configuration). The excess pore pressure and phi_s at Point A, the front position and the height "
-           "at the left wall are written to collapse.h5/.csv.";
+           "at the left wall are written to collapse.h5/.csv. 2D, or with scene.dim 3 a slab of the flume, periodic "
+           "across its width (y; z up).";
   }
 
   void declare(ParamSet& p) const override {
@@ -49,6 +51,11 @@ class ColumnCollapseProblem : public Problem {
                0.9);
     p.add_bool("scene.fit_chi", true, "fit granular.chi so that the static column has scene.mean_phi");
     p.add_real("scene.dp", c.dp, "m", "particle spacing (the paper: 2 mm)", 1e-5);
+    p.add_int("scene.dim", 2, "-", "dimension: 2, or 3 for a slab of the flume, periodic across its width (y; z up)",
+              2, 3);
+    p.add_int("scene.slab_columns", 0, "-",
+              "3D: particles across the slab's periodic width (0: the fewest the periodic axis allows, 3 neighbour "
+              "cells)", 0);
     p.add_real("scene.gravity", c.g, "m/s^2", "gravitational acceleration", 0.0);
     p.add_real("gate.open_time", 0.0, "s", "time at which the gate is removed (0: no gate, free at t = 0)", 0.0);
     p.add_real("gate.withdraw_time", 0.0, "s", "0: the gate disappears at once; > 0: it is pulled up in this time",
@@ -81,6 +88,15 @@ class ColumnCollapseProblem : public Problem {
     c.h_factor = p.real("sph.h_factor");
     c.wall_layers = static_cast<int>(p.integer("wall.layers"));
     c.kernel = kernel_from(p);
+    const double cell = 2 * c.h_factor * c.dp * (1 + p.real("sph.cell_skin"));
+    const int fewest = static_cast<int>(std::ceil(3 * cell / c.dp - 1e-9));
+    const auto slab = p.integer("scene.slab_columns");
+    c.slab_columns = slab > 0 ? static_cast<int>(slab) : fewest;
+    if (p.integer("scene.dim") == 3 && c.slab_columns < fewest)
+      throw std::invalid_argument("scene.slab_columns = " + std::to_string(c.slab_columns) +
+                                  " is too few: the periodic y axis must hold 3 neighbour cells of (1 + "
+                                  "sph.cell_skin) 2h = " + std::to_string(cell) + " m, i.e. scene.slab_columns >= " +
+                                  std::to_string(fewest));
     if (c.column_height >= c.water_depth) throw std::invalid_argument("scene.column_height must be below scene.water_depth");
     if (c.column_width >= c.flume_length) throw std::invalid_argument("scene.column_width must be below scene.flume_length");
     if (3 * c.dp > c.column_width || 3 * c.dp > c.column_height)
@@ -94,7 +110,7 @@ class ColumnCollapseProblem : public Problem {
   template <int D>
   GranularScene<D> build(const ParamSet& p) const {
     const auto c = config(p);
-    auto built = build_column_collapse(c);
+    auto built = build_column_collapse<D>(c);
     gate_first_ = built.gate_first;
     gate_last_ = built.gate_last;
     chi_ = built.chi;
@@ -108,15 +124,21 @@ class ColumnCollapseProblem : public Problem {
     return built.scene;
   }
 
-  Vec<2, real> point_a(const ParamSet& p) const {
+  /// Point A: (x, z) of measure.point_A; in 3D at the middle of the slab's width.
+  template <int D>
+  Vec<D, real> point_a(const ParamSet& p) const {
     const auto v = p.vector("measure.point_A");
     const double dp = p.real("scene.dp");
-    return Vec<2, real>{{real(v[0]), real(v[1] > 0 ? v[1] : 0.5 * dp)}};
+    Vec<D, real> a = Vec<D, real>::zero();
+    a[0] = real(v[0]);
+    a[D - 1] = real(v[1] > 0 ? v[1] : 0.5 * dp);
+    if (D == 3) a[1] = real(0.5 * config(p).slab_columns * dp);
+    return a;
   }
 
   template <int D>
   std::vector<ProbePoint<D>> probes(const ParamSet& p) const {
-    return {ProbePoint<D>{"A", point_a(p)}};
+    return {ProbePoint<D>{"A", point_a<D>(p)}};
   }
 
   /// Gate motion and the collapse measurements (every output.probe_interval), profiles at measure.profile_times.
@@ -128,16 +150,21 @@ class ColumnCollapseProblem : public Problem {
     if (!series_ && s.time() > c.gate_open_time + c.gate_withdraw_time && s.time() > 0) gate_done_ = true;
     if (gate_last_ > gate_first_ && !gate_done_ && s.time() >= c.gate_open_time) {
       const double lift = c.water_depth + 4 * c.wall_layers * c.dp;
+      auto up = [](double v) {
+        Vec<D, real> u = Vec<D, real>::zero();
+        u[D - 1] = real(v);
+        return u;
+      };
       if (c.gate_withdraw_time > 0) {
         if (!gate_moving_) {
-          s.set_wall_velocity(gate_first_, gate_last_, Vec<D, real>{{0, real(lift / c.gate_withdraw_time)}});
+          s.set_wall_velocity(gate_first_, gate_last_, up(lift / c.gate_withdraw_time));
           gate_moving_ = true;
         } else if (s.time() >= c.gate_open_time + c.gate_withdraw_time) {
           s.set_wall_velocity(gate_first_, gate_last_, Vec<D, real>::zero());
           gate_done_ = true;
         }
       } else {
-        s.translate_walls(gate_first_, gate_last_, Vec<D, real>{{0, real(lift)}});
+        s.translate_walls(gate_first_, gate_last_, up(lift));
         gate_done_ = true;
       }
     }
@@ -149,8 +176,8 @@ class ColumnCollapseProblem : public Problem {
           std::vector<std::string>{"time", "step", "front", "height", "p_excess_A", "phi_s_A", "p_f_A", "p_s_A",
                                    "kinetic_energy_fluid", "kinetic_energy_solid"},
           std::vector<std::string>{"s", "-", "m", "m", "Pa", "-", "Pa", "Pa", D == 2 ? "J/m" : "J", D == 2 ? "J/m" : "J"});
-      const auto A = point_a(p);
-      series_->set_attribute("point_A", std::vector<double>{A[0], A[1]});
+      const auto A = point_a<D>(p);
+      series_->set_attribute("point_A", std::vector<double>(A.v, A.v + D));
       series_->set_attribute("phi_threshold", std::vector<double>{p.real("measure.phi_threshold")});
       series_->set_attribute("configuration", c.configuration);
       series_->set_attribute("dilatancy", std::vector<double>{c.material.c1K});
@@ -173,7 +200,7 @@ class ColumnCollapseProblem : public Problem {
     if (s.time() + 1e-12 < next_sample_ && !want_profile) return;
     // probe() refreshes the derived fields itself; refresh explicitly only for a profile-only call.
     const bool want_sample = s.time() + 1e-12 >= next_sample_;
-    const auto A = point_a(p);
+    const auto A = point_a<D>(p);
     std::vector<double> row;
     if (want_sample) row = s.probe({A})[0];  // p_f, p_s, phi_s, ...
     else s.refresh();
@@ -181,7 +208,7 @@ class ColumnCollapseProblem : public Problem {
     const auto phi = s.solid_fraction();
     const double thr = p.real("measure.phi_threshold");
     if (want_sample) {
-      const double p_hydro = c.material.rho_f * c.g * (c.water_depth - A[1]);
+      const double p_hydro = c.material.rho_f * c.g * (c.water_depth - A[D - 1]);
       const auto d = s.diagnostics();
       series_->append({s.time(), double(s.steps()), collapse_front(h, phi, thr),
                        collapse_height(h, phi, thr, p.real("measure.wall_band")), row[0] - p_hydro, row[2], row[0],

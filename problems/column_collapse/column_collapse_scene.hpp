@@ -28,6 +28,8 @@ struct ColumnCollapseConfig {
   double gate_withdraw_time = 0;  ///< [s] 0: removed instantly; > 0: pulled up out of the water in this time
   int wall_layers = 3;
   KernelType kernel = KernelType::wendland_c2;
+  /// 3D slab: particles across the width (the y axis, periodic; the vertical axis is z). Unused in 2D.
+  int slab_columns = 12;
 
   /// Table 1 values for "loose" or "dense".
   static ColumnCollapseConfig paper(const std::string& which) {
@@ -101,46 +103,74 @@ inline double fit_column_chi(const ColumnCollapseConfig& c) {
 }
 
 /// The built scene and the id range of the gate's wall particles (empty when the gate is removed at t = 0).
+template <int D = 2>
 struct ColumnCollapseScene {
-  GranularScene<2> scene;
+  GranularScene<D> scene;
   index_t gate_first = 0, gate_last = 0;
   double chi = 0;
 };
 
-inline ColumnCollapseScene build_column_collapse(ColumnCollapseConfig c) {
-  ColumnCollapseScene out;
+/// The flume in 2D (x along it, z up), or in 3D a slab of it, periodic across the width (y; z up): the column
+/// against the wall at x = 0, the floor and the end walls, and the gate where one is removed later.
+template <int D = 2>
+ColumnCollapseScene<D> build_column_collapse(ColumnCollapseConfig c) {
+  static_assert(D == 2 || D == 3, "the column collapse runs in 2D or as a 3D slab");
+  ColumnCollapseScene<D> out;
   if (c.fit_chi) c.material.chi = fit_column_chi(c);
   out.chi = c.material.chi;
   auto& s = out.scene;
-  s.model = make_granular_model<2>(c.material, c.h_factor * c.dp, c.dp, c.g, c.kernel);
-  const double dp = c.dp, V = dp * dp, wl = c.wall_layers * dp;
+  s.model = make_granular_model<D>(c.material, c.h_factor * c.dp, c.dp, c.g, c.kernel);
+  const double dp = c.dp, V = std::pow(dp, D), wl = c.wall_layers * dp;
+  const double width = D == 3 ? c.slab_columns * dp : 0.0;  // the periodic y extent [0, width)
+  constexpr int Z = D - 1;
   const bool gate = c.gate_open_time > 0 || c.gate_withdraw_time > 0;
   const double gate_lo = c.column_width, gate_hi = c.column_width + (gate ? c.wall_layers * dp : 0);
-  for_each_lattice_point<2>(Vec<2, double>{{0, 0}}, Vec<2, double>{{c.flume_length, c.water_depth}}, dp,
-                            [&](const Vec<2, double>& x) {
+  // Corners of a box along x and z, spanning the slab's width in 3D.
+  auto box = [&](double x, double z) {
+    Vec<D, double> v = Vec<D, double>::zero();
+    v[0] = x;
+    v[Z] = z;
+    return v;
+  };
+  auto across = [&](Vec<D, double> v, double y) {
+    if (D == 3) v[1] = y;
+    return v;
+  };
+  for_each_lattice_point<D>(box(0, 0), across(box(c.flume_length, c.water_depth), width), dp,
+                            [&](const Vec<D, double>& x) {
                               if (x[0] > gate_lo && x[0] < gate_hi) return;  // the gate's place
                               real phi = 0, rf = 0;
                               const double hb = x[0] < c.column_width ? c.column_height : 0.0;
-                              static_submerged_state<2>(s.model, c.g, hb, c.water_depth, x[1], phi, rf);
-                              add_two_phase_particle<2>(s.particles, to_real(x), V, phi, rf);
+                              static_submerged_state<D>(s.model, c.g, hb, c.water_depth, x[Z], phi, rf);
+                              add_two_phase_particle<D>(s.particles, to_real(x), V, phi, rf);
                             });
-  // Flume: floor and side walls up to above the water.
+  // Flume: floor and end walls up to above the water (in 3D across the whole periodic width).
   const double top = c.water_depth + 4 * wl;
-  add_two_phase_walls<2>(s.particles, Vec<2, double>{{-wl, -wl}}, Vec<2, double>{{c.flume_length + wl, top}},
-                         Vec<2, double>{{0, 0}}, Vec<2, double>{{c.flume_length, 2 * top}}, dp, c.material.rho_f);
+  add_two_phase_walls<D>(s.particles, across(box(-wl, -wl), 0), across(box(c.flume_length + wl, top), width),
+                         across(box(0, 0), -1), across(box(c.flume_length, 2 * top), width + 1), dp,
+                         c.material.rho_f);
   if (gate) {
     out.gate_first = static_cast<index_t>(s.particles.size());
-    add_two_phase_walls<2>(s.particles, Vec<2, double>{{gate_lo, 0}}, Vec<2, double>{{gate_hi, top}},
-                           Vec<2, double>{{1e9, 1e9}}, Vec<2, double>{{-1e9, -1e9}}, dp, c.material.rho_f);
+    add_two_phase_walls<D>(s.particles, across(box(gate_lo, 0), 0), across(box(gate_hi, top), width),
+                           Vec<D, double>::filled(1e9), Vec<D, double>::filled(-1e9), dp, c.material.rho_f);
     out.gate_last = static_cast<index_t>(s.particles.size());
   }
-  s.domain.lo = Vec<2, real>{{real(-wl), real(-wl)}};
-  s.domain.hi = Vec<2, real>{{real(c.flume_length + wl), real(2 * top + c.water_depth)}};
+  s.domain.lo = Vec<D, real>::zero();
+  s.domain.hi = Vec<D, real>::zero();
+  s.domain.lo[0] = real(-wl);
+  s.domain.lo[Z] = real(-wl);
+  s.domain.hi[0] = real(c.flume_length + wl);
+  s.domain.hi[Z] = real(2 * top + c.water_depth);
+  if (D == 3) {
+    s.domain.hi[1] = real(width);
+    s.domain.periodic = 2u;  // y
+  }
   return out;
 }
 
-/// Front position: the largest x of a mixture particle with phi_s above the threshold.
-inline double collapse_front(const HostParticles<2>& p, const std::vector<real>& phi, double threshold) {
+/// Front position: the largest x of a mixture particle with phi_s above the threshold (in 3D over the slab).
+template <int D>
+double collapse_front(const HostParticles<D>& p, const std::vector<real>& phi, double threshold) {
   double xf = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.type[i] == 0 && phi[i] > threshold) xf = std::max(xf, double(p.pos[i][0]));
@@ -149,22 +179,25 @@ inline double collapse_front(const HostParticles<2>& p, const std::vector<real>&
 
 /// Column height at the left wall: the largest z of a mixture particle with phi_s above the threshold within
 /// `band` of the wall.
-inline double collapse_height(const HostParticles<2>& p, const std::vector<real>& phi, double threshold, double band) {
+template <int D>
+double collapse_height(const HostParticles<D>& p, const std::vector<real>& phi, double threshold, double band) {
   double h = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.type[i] == 0 && phi[i] > threshold && p.pos[i][0] < band) h = std::max(h, double(p.pos[i][1]));
+    if (p.type[i] == 0 && phi[i] > threshold && p.pos[i][0] < band) h = std::max(h, double(p.pos[i][D - 1]));
   return h;
 }
 
-/// Granular surface z(x) on bins of width dx from 0 to `length` (0 where there is no granular material).
-inline std::vector<double> collapse_profile(const HostParticles<2>& p, const std::vector<real>& phi, double threshold,
-                                            double dx, double length) {
+/// Granular surface z(x) on bins of width dx from 0 to `length` (0 where there is no granular material; in 3D the
+/// highest over the slab's width).
+template <int D>
+std::vector<double> collapse_profile(const HostParticles<D>& p, const std::vector<real>& phi, double threshold,
+                                     double dx, double length) {
   const int nb = static_cast<int>(std::ceil(length / dx));
   std::vector<double> z(nb, 0.0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.type[i] != 0 || !(phi[i] > threshold)) continue;
     const int b = static_cast<int>(p.pos[i][0] / dx);
-    if (b >= 0 && b < nb) z[b] = std::max(z[b], double(p.pos[i][1]));
+    if (b >= 0 && b < nb) z[b] = std::max(z[b], double(p.pos[i][D - 1]));
   }
   return z;
 }

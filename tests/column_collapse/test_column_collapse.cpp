@@ -141,3 +141,45 @@ TEST(ColumnCollapse, PairRecordsGiveTheSameState) {
   EXPECT_EQ(a.dt(), b.dt());
   EXPECT_GT(a.diagnostics().max_speed_solid, 1e-3);  // the column is moving: the comparison is not of a state at rest
 }
+
+// The 3D slab (periodic across the width) starts uniform across it, so it must do what the 2D column does: the
+// loose column at 6 mm in a 10 cm flume for 0.02 s (the contraction's pore-pressure rise at Point A, the first
+// millimetre of the front), 2D against a 3D slab of the fewest columns the periodic axis allows.
+TEST(ColumnCollapse, ThreeDSlabFollowsTheTwoDColumn) {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  c.flume_length = 0.10;
+  c.slab_columns = 10;
+  auto b2 = build_column_collapse<2>(c);
+  auto b3 = build_column_collapse<3>(c);
+  GranularSolver<Features<2, Phases::two_phase, true, true>> s2(b2.scene.particles, b2.scene.domain, b2.scene.model,
+                                                                   Numerics{});
+  GranularSolver<Features<3, Phases::two_phase, true, true>> s3(b3.scene.particles, b3.scene.domain, b3.scene.model,
+                                                                   Numerics{});
+  EXPECT_EQ(b3.scene.particles.size() - b2.scene.particles.size() * 10, 0u);  // ten copies across the width
+  const Vec<2, real> A2{{real(0.025), real(0.5 * c.dp)}};
+  const Vec<3, real> A3{{real(0.025), real(0.03), real(0.5 * c.dp)}};
+  s2.refresh();
+  s3.refresh();
+  const double f2 = collapse_front(s2.snapshot(), s2.solid_fraction(), 0.3);
+  const double f3 = collapse_front(s3.snapshot(), s3.solid_fraction(), 0.3);
+  while (s2.time() < 0.02) s2.step();
+  while (s3.time() < 0.02) s3.step();
+  s2.refresh();
+  s3.refresh();
+  const double p_hydro = c.material.rho_f * c.g * (c.water_depth - 0.5 * c.dp);
+  const auto r2 = s2.probe({A2})[0], r3 = s3.probe({A3})[0];
+  const double df2 = collapse_front(s2.snapshot(), s2.solid_fraction(), 0.3) - f2;
+  const double df3 = collapse_front(s3.snapshot(), s3.solid_fraction(), 0.3) - f3;
+  const double h2 = collapse_height(s2.snapshot(), s2.solid_fraction(), 0.3, 0.01);
+  const double h3 = collapse_height(s3.snapshot(), s3.solid_fraction(), 0.3, 0.01);
+  std::printf("2D / 3D slab at t = %.4f / %.4f s: front moved %.3g / %.3g m, height %.5f / %.5f m, p_excess at A "
+              "%.1f / %.1f Pa, phi_s at A %.6f / %.6f\n",
+              s2.time(), s3.time(), df2, df3, h2, h3, r2[0] - p_hydro, r3[0] - p_hydro, r2[2], r3[2]);
+  EXPECT_GT(df2, 2e-4);  // the column has started to move
+  EXPECT_NEAR(df3, df2, 0.05 * df2);
+  EXPECT_NEAR(h3, h2, 1e-4);
+  EXPECT_GT(r2[0] - p_hydro, 100.0);  // the loose column's contraction: positive excess pore pressure in both
+  EXPECT_NEAR(r3[0] - p_hydro, r2[0] - p_hydro, 0.15 * (r2[0] - p_hydro));
+  EXPECT_NEAR(r3[2], r2[2], 1e-4);
+}
