@@ -62,8 +62,10 @@ struct AdamiWallState {
     Vec<D, real> srw = Vec<D, real>::zero(), svw = Vec<D, real>::zero();
     const real s = kernel.support();
     for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
+      // The type first: other walls' records are being rewritten by this pass (their rho and p), so a wall
+      // neighbour's record must not be read at all.
+      if (p.type[b] == static_cast<std::uint8_t>(ParticleType::wall)) return;
       const FluidPairState<D> nb = fluid_pair_state_of(p, pair, b);
-      if (nb.wall()) return;
       const real w = kernel.W(sqrt(r2));
       sw += w;
       spw += nb.p * w;

@@ -1,11 +1,13 @@
 /// @file pair_state.cuh
-/// @brief What the two-phase neighbour loops read of a neighbour, packed per particle so that a pair costs a few
-/// wide loads instead of one narrow load per field.
+/// @brief What the neighbour loops read of a neighbour, packed per particle so that a pair costs a few wide loads
+/// instead of one narrow load per field (numerics.pair_records).
 ///
-/// The strain and rates passes read, for every neighbour b, its type, mass, density, pressure, phi_s and both
-/// velocities: eight (2D) or ten (3D) numbers from seven arrays, each a separate load whose latency the loop waits
-/// for. The state pass (TwoPhaseState) copies them into one 16-byte-aligned record per particle, which the loops load
-/// whole (two 128-bit loads in 2D, in float). The values are copies, so every sum is the same to the bit.
+/// Two-phase: the strain and rates passes read, for every neighbour b, its type, mass, density, pressure, phi_s and
+/// both velocities: eight (2D) or ten (3D) numbers from seven arrays, each a separate load whose latency the loop
+/// waits for. The state pass (TwoPhaseState) copies them into one 16-byte-aligned record per particle, which the loops
+/// load whole (two 128-bit loads in 2D, in float). Single-phase: FluidPairState, written by EosPressure. The values
+/// are copies, so every sum is the same to the bit. Walls are flagged by a negative mass: every scene gives a wall
+/// particle the positive mass rho0 dp^D.
 #pragma once
 
 #include "gransph/core/vec.hpp"

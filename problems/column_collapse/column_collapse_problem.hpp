@@ -92,6 +92,9 @@ class ColumnCollapseProblem : public Problem {
     const int fewest = static_cast<int>(std::ceil(3 * cell / c.dp - 1e-9));
     const auto slab = p.integer("scene.slab_columns");
     c.slab_columns = slab > 0 ? static_cast<int>(slab) : fewest;
+    if (p.integer("scene.dim") == 2 && !p.is_default("scene.slab_columns"))
+      throw std::invalid_argument("scene.slab_columns is set, but scene.dim = 2: the slab's width exists only in 3D "
+                                  "(add --scene.dim 3)");
     if (p.integer("scene.dim") == 3 && c.slab_columns < fewest)
       throw std::invalid_argument("scene.slab_columns = " + std::to_string(c.slab_columns) +
                                   " is too few: the periodic y axis must hold 3 neighbour cells of (1 + "
@@ -132,7 +135,7 @@ class ColumnCollapseProblem : public Problem {
     Vec<D, real> a = Vec<D, real>::zero();
     a[0] = real(v[0]);
     a[D - 1] = real(v[1] > 0 ? v[1] : 0.5 * dp);
-    if (D == 3) a[1] = real(0.5 * config(p).slab_columns * dp);
+    if (D == 3) a[1] = real(0.5 * (config_ ? config_->slab_columns : config(p).slab_columns) * dp);
     return a;
   }
 

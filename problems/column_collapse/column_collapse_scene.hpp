@@ -28,8 +28,9 @@ struct ColumnCollapseConfig {
   double gate_withdraw_time = 0;  ///< [s] 0: removed instantly; > 0: pulled up out of the water in this time
   int wall_layers = 3;
   KernelType kernel = KernelType::wendland_c2;
-  /// 3D slab: particles across the width (the y axis, periodic; the vertical axis is z). Unused in 2D.
-  int slab_columns = 12;
+  /// 3D slab: particles across the width (the y axis, periodic; the vertical axis is z). Unused in 2D. 10 is the
+  /// fewest the binary allows at h = 1.5 dp (three neighbour cells of (1 + skin) 2h).
+  int slab_columns = 10;
 
   /// Table 1 values for "loose" or "dense".
   static ColumnCollapseConfig paper(const std::string& which) {

@@ -9,6 +9,7 @@ set(GRANSPH_CLI_CASES
     out_of_range
     unparsable_value
     dp_larger_than_domain
+    slab_errors
     unwritable_output
     resume_missing_checkpoint
     resume_other_problem

@@ -278,6 +278,13 @@ class CliCase(unittest.TestCase):
         if out.exists():
             self.note(f"the output folder was created (contents: {left})")
 
+    def test_slab_errors(self):
+        # the 3D slab's width: set without scene.dim 3, and too narrow for its periodic axis
+        r = self.run_bin("column_collapse", "--scene.slab_columns", "12")
+        self.check_bad_input(r, "scene.slab_columns", "scene.dim")
+        r = self.run_bin("column_collapse", "--scene.dim", "3", "--scene.slab_columns", "5")
+        self.check_bad_input(r, "scene.slab_columns = 5", ">= 10")
+
     def test_unwritable_output(self):
         blocker = self.cwd / "blocker"
         blocker.write_text("a regular file\n")

@@ -156,7 +156,7 @@ TEST(ColumnCollapse, ThreeDSlabFollowsTheTwoDColumn) {
                                                                    Numerics{});
   GranularSolver<Features<3, Phases::two_phase, true, true>> s3(b3.scene.particles, b3.scene.domain, b3.scene.model,
                                                                    Numerics{});
-  EXPECT_EQ(b3.scene.particles.size() - b2.scene.particles.size() * 10, 0u);  // ten copies across the width
+  EXPECT_EQ(b3.scene.particles.size(), 10 * b2.scene.particles.size());  // ten copies across the width
   const Vec<2, real> A2{{real(0.025), real(0.5 * c.dp)}};
   const Vec<3, real> A3{{real(0.025), real(0.03), real(0.5 * c.dp)}};
   s2.refresh();
