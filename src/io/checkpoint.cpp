@@ -94,12 +94,9 @@ void write_checkpoint(const std::filesystem::path& file, const CheckpointHeader&
   tmp.commit();
 }
 
-Checkpoint read_checkpoint(const std::filesystem::path& file) {
-  h5::ErrorSilencer quiet;
-  Checkpoint c;
-  c.source = file;
-  h5::Handle h = h5::open_file_readonly(file);
-  const hid_t root = h.get();
+namespace {
+/// The root attributes of an open checkpoint (format, layout and the header; not extra_json or the fields).
+CheckpointHeader read_header_attributes(hid_t root, const std::filesystem::path& file) {
   if (!h5::has_attribute(root, "format", file) || h5::read_string_attribute(root, "format", file) != kFormatTag) {
     throw IoError(file.string() + ": not a GranSPH checkpoint (root attribute format != \"" + kFormatTag + "\")");
   }
@@ -109,7 +106,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
                   " is not supported by this build (it reads 1.." + std::to_string(kCheckpointLayoutVersion) +
                   "); use a newer GranSPH");
   }
-  CheckpointHeader& hd = c.header;
+  CheckpointHeader hd;
   hd.format_version = static_cast<int>(h5::read_int_attribute(root, "format_version", file));
   hd.problem = h5::read_string_attribute(root, "problem", file);
   hd.engine_version = h5::read_string_attribute(root, "engine_version", file);
@@ -119,6 +116,26 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   hd.step = h5::read_uint_attribute(root, "step", file);
   hd.dt = h5::read_double_attribute(root, "dt", file);
   hd.particles = h5::read_uint_attribute(root, "particles", file);
+  return hd;
+}
+}  // namespace
+
+CheckpointHeader read_checkpoint_header(const std::filesystem::path& file) {
+  h5::ErrorSilencer quiet;
+  h5::Handle h = h5::open_file_readonly(file);
+  CheckpointHeader hd = read_header_attributes(h.get(), file);
+  h.close(file, "file", "H5Fclose");
+  return hd;
+}
+
+Checkpoint read_checkpoint(const std::filesystem::path& file) {
+  h5::ErrorSilencer quiet;
+  Checkpoint c;
+  c.source = file;
+  h5::Handle h = h5::open_file_readonly(file);
+  const hid_t root = h.get();
+  c.header = read_header_attributes(root, file);
+  CheckpointHeader& hd = c.header;
   hd.extra_json = h5::read_string_dataset(root, "extra_json", file);
   const std::vector<std::string> order = h5::read_string_array_attribute(root, "field_names", file);
   h5::Handle g = h5::open_group(root, "fields", file);

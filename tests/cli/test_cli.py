@@ -278,6 +278,20 @@ class CliCase(unittest.TestCase):
         if out.exists():
             self.note(f"the output folder was created (contents: {left})")
 
+    def test_resume_3d(self):
+        # a 3D run resumed without repeating --scene.dim 3 continues in 3D (the dimension is the checkpoint's)
+        out = self.cwd / "bed3d"
+        args = ("--scene.dim", "3", "--scene.dp", "0.004", "--scene.columns", "10", "--scene.bed_height", "0.012",
+                "--scene.water_depth", "0.02")
+        r = self.run_bin("static_bed", *args, "--time.max_steps", "5", "--time.end", "1", "-o", out)
+        self.check_rc(r, 0)
+        self.check("(3D)" in r.out, "the first run was not 3D", r)
+        r = self.run_bin("static_bed", "--time.max_steps", "8", "--time.end", "1", "-o", out, "--resume")
+        self.check_rc(r, 0)
+        self.check("(3D)" in r.out and "resumed from" in r.out, "the resumed run is not a 3D resume", r)
+        m = re.search(r"done: t = \S+ s, (\d+) steps", r.out)  # the run's total: 5 + time.max_steps of this call
+        self.check(m is not None and int(m.group(1)) == 13, "the resumed run did not go on from step 5 to 13", r)
+
     def test_slab_errors(self):
         # the 3D slab's width: set without scene.dim 3, and too narrow for its periodic axis
         r = self.run_bin("column_collapse", "--scene.slab_columns", "12")

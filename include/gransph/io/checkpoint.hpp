@@ -56,6 +56,9 @@ void write_checkpoint(const std::filesystem::path& file, const CheckpointHeader&
 /// not HDF5, a truncated file, a file that is not a GranSPH checkpoint, an unknown layout version, or a
 /// missing / unreadable field.
 Checkpoint read_checkpoint(const std::filesystem::path& file);
+/// Only the header of a checkpoint (no fields; extra_json left empty), e.g. to learn its dimension before the run
+/// is set up. Throws IoError as read_checkpoint().
+CheckpointHeader read_checkpoint_header(const std::filesystem::path& file);
 
 /// Checks a loaded header against what the running program expects. Throws IoError listing every
 /// difference (format version, problem, dim, real type).

@@ -310,7 +310,19 @@ int run_problem(int argc, char** argv) {
   if (auto rc = parse_command_line(argc, argv, prog, problem.description(), params, opt)) return *rc;
   if (opt.print_config_only) return 0;
   try {
-    const int dim = problem.dimension(params);
+    int dim = problem.dimension(params);
+    // A resumed run keeps the checkpoint's dimension unless scene.dim is given: its other parameters come from the
+    // checkpoint too (apply_checkpoint_parameters), but the dimension picks the program before they are read. A
+    // missing or unreadable checkpoint is reported by the run itself, with its usual message.
+    if (opt.resume && params.contains("scene.dim") && params.source("scene.dim") == ParamSource::Default) {
+      const std::filesystem::path file = opt.resume_file.empty()
+                                             ? std::filesystem::path(opt.output_dir) / "checkpoint.h5"
+                                             : std::filesystem::path(opt.resume_file);
+      try {
+        if (std::filesystem::exists(file)) dim = io::read_checkpoint_header(file).dim;
+      } catch (const std::exception&) {
+      }
+    }
     if (dim == 2) {
       if constexpr (P::supports_2d) return detail::run_dimension<P, 2>(problem, params, opt);
     } else if (dim == 3) {
