@@ -10,9 +10,8 @@
 namespace gransph::kernels {
 
 /// p_a from the Tait EOS for fluid particles (and for dynamic boundary particles).
-/// With pair records, also writes every particle's record, walls included: AdamiWallState then rewrites an Adami
-/// wall's density and pressure, but its loop must already see every wall as one (after a re-sort a slot may hold
-/// another particle's record).
+/// With pair records, also writes every particle's record, walls included (FluidRates reads a wall neighbour's mass,
+/// density, pressure and velocity from it); AdamiWallState then rewrites an Adami wall's density and pressure.
 template <int D>
 struct EosPressure {
   ParticleView<D> p;

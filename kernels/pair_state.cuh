@@ -29,8 +29,8 @@ struct alignas(16) PairState {
 };
 
 /// The single-phase fluid's record (FluidRates, AdamiWallState): mass (negative for walls), density, pressure and
-/// velocity; 32 B in 2D and 3D in float. Written by EosPressure (fluid and dynamic-boundary particles) and
-/// AdamiWallState (Adami walls).
+/// velocity; 32 B in 2D and 3D in float. Written by EosPressure for every particle; AdamiWallState rewrites an
+/// Adami wall's density and pressure.
 template <int D>
 struct alignas(16) FluidPairState {
   real m;    ///< mass, negative for wall particles

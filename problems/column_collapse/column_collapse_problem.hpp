@@ -4,7 +4,6 @@
 /// kinetic energy of each phase; profile_t*.csv: the granular surface at chosen times).
 #pragma once
 
-#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <ostream>
@@ -88,18 +87,12 @@ class ColumnCollapseProblem : public Problem {
     c.h_factor = p.real("sph.h_factor");
     c.wall_layers = static_cast<int>(p.integer("wall.layers"));
     c.kernel = kernel_from(p);
-    const double cell = 2 * c.h_factor * c.dp * (1 + p.real("sph.cell_skin"));
-    const int fewest = static_cast<int>(std::ceil(3 * cell / c.dp - 1e-9));
     const auto slab = p.integer("scene.slab_columns");
-    c.slab_columns = slab > 0 ? static_cast<int>(slab) : fewest;
+    c.slab_columns = slab > 0 ? static_cast<int>(slab) : fewest_periodic_particles(p, c.dp);
     if (p.integer("scene.dim") == 2 && !p.is_default("scene.slab_columns"))
       throw std::invalid_argument("scene.slab_columns is set, but scene.dim = 2: the slab's width exists only in 3D "
                                   "(add --scene.dim 3)");
-    if (p.integer("scene.dim") == 3 && c.slab_columns < fewest)
-      throw std::invalid_argument("scene.slab_columns = " + std::to_string(c.slab_columns) +
-                                  " is too few: the periodic y axis must hold 3 neighbour cells of (1 + "
-                                  "sph.cell_skin) 2h = " + std::to_string(cell) + " m, i.e. scene.slab_columns >= " +
-                                  std::to_string(fewest));
+    if (p.integer("scene.dim") == 3) check_periodic_particles(p, "scene.slab_columns", "y", c.slab_columns, c.dp);
     if (c.column_height >= c.water_depth) throw std::invalid_argument("scene.column_height must be below scene.water_depth");
     if (c.column_width >= c.flume_length) throw std::invalid_argument("scene.column_width must be below scene.flume_length");
     if (3 * c.dp > c.column_width || 3 * c.dp > c.column_height)

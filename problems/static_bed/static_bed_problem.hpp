@@ -63,18 +63,8 @@ class StaticBedProblem : public Problem {
     c.kernel = kernel_from(p);
     if (c.bed_height > c.water_depth) throw std::invalid_argument("scene.bed_height exceeds scene.water_depth");
     if (2 * c.dp > c.bed_height) throw std::invalid_argument("scene.dp is larger than half the bed");
-    const double cell = 2 * c.h_factor * c.dp * (1 + p.real("sph.cell_skin"));
-    // Each periodic axis must hold 3 neighbour cells (named here, before make_cell_grid's generic refusal).
-    auto check_periodic_axis = [&](const char* key, const char* axis, double count) {
-      if (count * c.dp < 3 * cell)
-        throw std::invalid_argument(std::string(key) + " = " + std::to_string(static_cast<long long>(count)) +
-                                    " is too few: the periodic " + axis +
-                                    " axis must hold 3 neighbour cells of (1 + sph.cell_skin) 2h = " +
-                                    std::to_string(cell) + " m, i.e. " + key + " >= " +
-                                    std::to_string(static_cast<long long>(std::ceil(3 * cell / c.dp))));
-    };
-    check_periodic_axis("scene.columns", "x", c.columns);
-    if (p.integer("scene.dim") == 3) check_periodic_axis("scene.rows", "y", c.rows);
+    check_periodic_particles(p, "scene.columns", "x", c.columns, c.dp);
+    if (p.integer("scene.dim") == 3) check_periodic_particles(p, "scene.rows", "y", c.rows, c.dp);
     check_initial_packing((c.material.rho_s - c.material.rho_f) * c.g * c.bed_height, c.material,
                           "the bed (scene.bed_height = " + std::to_string(c.bed_height) + " m)");
     return c;

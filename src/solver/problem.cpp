@@ -1,5 +1,6 @@
 #include "gransph/solver/problem.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -98,6 +99,25 @@ Numerics numerics_from(const ParamSet& p) {
   check_lanes("gpu.lanes", n.lanes, true);
   check_lanes("gpu.wall_lanes", n.wall_lanes, false);
   return n;
+}
+
+namespace {
+double periodic_cell(const ParamSet& p, double dp) {
+  return 2 * p.real("sph.h_factor") * dp * (1 + p.real("sph.cell_skin"));
+}
+}  // namespace
+
+int fewest_periodic_particles(const ParamSet& p, double dp) {
+  return static_cast<int>(std::ceil(3 * periodic_cell(p, dp) / dp));
+}
+
+void check_periodic_particles(const ParamSet& p, const std::string& key, const char* axis, double count, double dp) {
+  const double cell = periodic_cell(p, dp);
+  if (count * dp < 3 * cell)
+    throw std::invalid_argument(key + " = " + std::to_string(static_cast<long long>(count)) + " is too few: the periodic " +
+                                axis + " axis must hold 3 neighbour cells of (1 + sph.cell_skin) 2h = " +
+                                std::to_string(cell) + " m, i.e. " + key + " >= " +
+                                std::to_string(fewest_periodic_particles(p, dp)));
 }
 
 KernelType kernel_from(const ParamSet& p) {

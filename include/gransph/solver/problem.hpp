@@ -58,6 +58,13 @@ void declare_fluid_parameters(ParamSet& p, double rho0, double nu, double alpha_
 /// Reads the time-step parameters.
 Numerics numerics_from(const ParamSet& p);
 
+/// The fewest particles of spacing dp that a periodic axis can hold: three neighbour cells of (1 + sph.cell_skin) 2h
+/// with h = sph.h_factor dp.
+int fewest_periodic_particles(const ParamSet& p, double dp);
+/// Throws std::invalid_argument, naming `key` and the periodic `axis`, when `count` particles of spacing dp are
+/// fewer than fewest_periodic_particles() (said here, before make_cell_grid's generic refusal).
+void check_periodic_particles(const ParamSet& p, const std::string& key, const char* axis, double count, double dp);
+
 /// Reads kernel, smoothing-length factor and wall model.
 KernelType kernel_from(const ParamSet& p);
 WallModel wall_model_from(const ParamSet& p);

@@ -62,6 +62,12 @@ inline double next_multiple(double t, double interval) {
   return (std::floor(t / interval + 1e-9) + 1.0) * interval;
 }
 
+/// The checkpoint that --resume continues from: the one given, else the output folder's.
+inline std::filesystem::path resume_checkpoint(const RunOptions& opt) {
+  return opt.resume_file.empty() ? std::filesystem::path(opt.output_dir) / "checkpoint.h5"
+                                 : std::filesystem::path(opt.resume_file);
+}
+
 template <class P, int D>
 int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
   namespace fs = std::filesystem;
@@ -73,7 +79,7 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
   // On resume, read (and check) the checkpoint before anything is built or written.
   std::unique_ptr<io::Checkpoint> ck;
   if (opt.resume) {
-    const fs::path file = opt.resume_file.empty() ? out / "checkpoint.h5" : fs::path(opt.resume_file);
+    const fs::path file = resume_checkpoint(opt);
     ck = std::make_unique<io::Checkpoint>(io::read_checkpoint(file));
     io::check_checkpoint_compatible(*ck, kCheckpointFormatVersion, problem.name(), D, real_type_name());
     apply_checkpoint_parameters(params, ck->header.extra_json, file.string(), opt.resume_changing);
@@ -315,9 +321,7 @@ int run_problem(int argc, char** argv) {
     // checkpoint too (apply_checkpoint_parameters), but the dimension picks the program before they are read. A
     // missing or unreadable checkpoint is reported by the run itself, with its usual message.
     if (opt.resume && params.contains("scene.dim") && params.source("scene.dim") == ParamSource::Default) {
-      const std::filesystem::path file = opt.resume_file.empty()
-                                             ? std::filesystem::path(opt.output_dir) / "checkpoint.h5"
-                                             : std::filesystem::path(opt.resume_file);
+      const std::filesystem::path file = detail::resume_checkpoint(opt);
       try {
         if (std::filesystem::exists(file)) dim = io::read_checkpoint_header(file).dim;
       } catch (const std::exception&) {
