@@ -174,6 +174,7 @@ bench::Record run_case(const P& problem, ParamSet& params, const bench::Options&
   r.steps = o.steps;
   r.warmup = o.warmup;
   r.repeats = o.repeats;
+  // after the warm-up: buffers allocated at the first rebuild or solve (Verlet lists, the implicit table) count too
   if (free0 > 0) r.device_bytes_per_particle = double(free0 - device_free_bytes()) / double(s.size());
 
   std::vector<double> ms;

@@ -54,13 +54,14 @@ struct AdamiWallState {
   Vec<D, real> gravity;
   bool no_tension;
   FluidPairState<D>* pair = nullptr;  ///< records (EosPressure); this wall's density and pressure are rewritten
+  NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     if (p.type[a] != static_cast<std::uint8_t>(ParticleType::wall)) return;
     const Vec<D, real> xa = p.pos[a];
     real sw = 0, spw = 0;
     Vec<D, real> srw = Vec<D, real>::zero(), svw = Vec<D, real>::zero();
     const real s = kernel.support();
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       // The type first: other walls' records are being rewritten by this pass (their rho and p), so a wall
       // neighbour's record must not be read at all.
       if (p.type[b] == static_cast<std::uint8_t>(ParticleType::wall)) return;

@@ -27,6 +27,7 @@ struct FluidRates {
   const index_t* cell_end;
   FluidModel<D> m;
   const FluidPairState<D>* pair = nullptr;  ///< packed neighbour records (EosPressure, AdamiWallState), or null
+  NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
 
   /// A team of lanes (lanes.hpp) shares the neighbour sums of particle a.
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
@@ -46,7 +47,7 @@ struct FluidRates {
     if (wall_a) {
       // Dynamic boundary particles solve continuity with their fluid neighbours; Adami walls need no rates.
       if (m.wall_model == WallModel::dynamic) {
-        for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
+        for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
           if (p.type[b] == kWall) return;
           const Vec<D, real> gw = r * W.F(sqrt(r2));
           drho += p.mass[b] * dot(va - p.vel[b], gw);
@@ -59,7 +60,7 @@ struct FluidRates {
     }
     const real pa_rho2 = pa / (rhoa * rhoa);
     const real mua = rhoa * m.nu;
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
       const FluidPairState<D> nb = fluid_pair_state_of(p, pair, b);  // one record per neighbour (pair_state.cuh)
       const bool wall_b = nb.wall();

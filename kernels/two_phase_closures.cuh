@@ -120,6 +120,7 @@ struct GranularStrain {
   const index_t* cell_start;
   const index_t* cell_end;
   GranularModel<D> m;
+  NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
   /// With a team of lanes (lanes.hpp) the neighbour sums are shared; every lane then evaluates the closures on the
   /// same sums and writes the same values.
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
@@ -132,7 +133,7 @@ struct GranularStrain {
     const Vec<D, real> usa = TwoPhase ? p.vel_s[a] : p.vel[a];
     const Vec<D, real> ufa = p.vel[a];
     Mat<D, real> gs = Mat<D, real>::zero(), gf = Mat<D, real>::zero();
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
       bool wall_b;
       real Vb, phib;

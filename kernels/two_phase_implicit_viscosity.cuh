@@ -90,6 +90,7 @@ struct ImplicitViscositySetup {
   const index_t* cell_end;
   GranularModel<D> m;
   real dt;
+  NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
   GRANSPH_HD void operator()(index_t a) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     if (!implicit_unknown<Fluid>(p, g, m, a)) {
@@ -104,7 +105,7 @@ struct ImplicitViscositySetup {
     real diag = implicit_weight<Fluid>(p, m, a);
     Vec<D, real> rhs = u[a] * diag;
     index_t stored = 0;
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s,
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, Lanes{},
                        [&](index_t b, const Vec<D, real>&, real r2) {
                          if (b == a) return;
                          const bool wall_b = p.type[b] == kWall;
@@ -144,6 +145,7 @@ struct ImplicitViscosityApply {
   real dt;
   const Vec<D, real>* x;
   Vec<D, real>* out;
+  NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
   GRANSPH_HD void operator()(index_t a) const {
     if (!implicit_unknown<Fluid>(p, g, m, a)) {
       out[a] = Vec<D, real>::zero();
@@ -162,7 +164,7 @@ struct ImplicitViscosityApply {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s,
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, Lanes{},
                        [&](index_t b, const Vec<D, real>&, real r2) {
                          if (b == a || p.type[b] == kWall || !implicit_unknown<Fluid>(p, g, m, b)) return;
                          const real k = implicit_pair_coefficient<Fluid>(p, g, m, W, a, b, false, r2, dt);

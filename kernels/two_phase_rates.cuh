@@ -27,6 +27,7 @@ struct GranularRates {
   const index_t* cell_end;
   GranularModel<D> m;
   real alpha_av;  ///< artificial viscosity (dry granular)
+  NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
 
   /// A team of lanes (lanes.hpp) shares the neighbour sums of particle a.
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
@@ -58,7 +59,7 @@ struct GranularRates {
     const real c0 = m.eos.c0, rho0 = m.eos.rho0, inv_c02 = real(1) / (c0 * c0);
     real drho = 0, dphi = 0;
     Vec<D, real> G = Vec<D, real>::zero(), af = Vec<D, real>::zero(), as = Vec<D, real>::zero();
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
       const PairState<D> nb = pair_state_of(p, g, b);  // one record per neighbour (pair_state.cuh)
       const bool wall_b = nb.wall();
@@ -120,7 +121,7 @@ struct GranularRates {
     real drho = 0;
     Vec<D, real> acc = Vec<D, real>::zero();
     const real c_ref = m.eos.c0;
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, xa, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
       const bool wall_b = p.type[b] == kWall;
       const real F = W.F(sqrt(r2));

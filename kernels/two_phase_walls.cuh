@@ -21,6 +21,7 @@ struct GranularWallsA {
   const index_t* cell_end;
   GranularModel<D> m;
   bool no_tension;
+  NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     if (p.type[a] != kWall) return;
@@ -28,7 +29,7 @@ struct GranularWallsA {
     const real s = W.support();
     real sw = 0, spw = 0;
     Vec<D, real> srw = Vec<D, real>::zero(), sufw = Vec<D, real>::zero(), susw = Vec<D, real>::zero();
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s, L,
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
                        [&](index_t b, const Vec<D, real>& r, real r2) {
                          if (p.type[b] == kWall) return;
                          const real w = W.W(sqrt(r2));
@@ -85,6 +86,7 @@ struct GranularWallsB {
   const index_t* cell_start;
   const index_t* cell_end;
   GranularModel<D> m;
+  NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     if (p.type[a] != kWall) return;
@@ -92,7 +94,7 @@ struct GranularWallsB {
     const real s = W.support();
     real sw = 0, sp = 0;
     Vec<D, real> srw = Vec<D, real>::zero();
-    for_each_neighbour(grid, cell_start, cell_end, p.pos, p.pos[a], s * s, L,
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
                        [&](index_t b, const Vec<D, real>& r, real r2) {
                          if (p.type[b] == kWall) return;
                          const real phi = g.phi_s[b];

@@ -32,6 +32,10 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
   p.add_bool("sph.row_ranges", true,
              "neighbour loops take each row of 2R + 1 cells as one particle range (same pairs, same order, fewer "
              "inner loops: -4 to -14 % per step on the H100, see docs/performance.md)");
+  p.add_bool("sph.neighbour_list", true,
+             "neighbour loops read a Verlet list per particle, built at every rebuild of the cell lists, instead of "
+             "walking the cells (same pairs; one index per candidate within the cell size; 4 B per particle per list "
+             "entry; see docs/performance.md)");
   p.add_int("gpu.lanes", 0, "-",
             "GPU threads per particle in the neighbour loops (1, 2, 4 ... 32: a team shares the loop; 0 = by size: 4 "
             "below 65 536 particles, 2 below 2 097 152, else 1; ignored on the CPU; see docs/performance.md)",
@@ -82,6 +86,7 @@ Numerics numerics_from(const ParamSet& p) {
   n.rebuild_every_step = p.string("sph.rebuild") == "always";
   n.cells_per_support = static_cast<int>(p.integer("sph.cells_per_support"));
   n.row_ranges = p.boolean("sph.row_ranges");
+  n.neighbour_list = p.boolean("sph.neighbour_list");
   n.wall_no_tension = p.boolean("wall.no_tension");
   n.fixed_dt_check_interval = static_cast<int>(p.integer("time.fixed_dt_check_interval"));
   n.lanes = static_cast<int>(p.integer("gpu.lanes"));

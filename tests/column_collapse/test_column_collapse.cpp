@@ -142,6 +142,49 @@ TEST(ColumnCollapse, PairRecordsGiveTheSameState) {
   EXPECT_GT(a.diagnostics().max_speed_solid, 1e-3);  // the column is moving: the comparison is not of a state at rest
 }
 
+// Verlet lists (sph.neighbour_list) against the cell walk: the same pairs in the same order (the flume has no
+// periodic axis), so 300 steps with neighbour rebuilds give the same bits; also with the implicit solid viscosity,
+// whose stored couplings are built from the same loop. One lane, so that the GPU compares the same sums too.
+TEST(ColumnCollapse, NeighbourListGivesTheSameState) {
+  for (bool implicit : {false, true}) {
+    auto c = ColumnCollapseConfig::paper("loose");
+    c.dp = 6e-3;
+    auto built = build_column_collapse(c);
+    if (implicit) {
+      built.scene.model.implicit_viscosity = true;
+      built.scene.model.visc.nu_max = real(10);
+    }
+    Numerics with, without;
+    with.lanes = without.lanes = 1;
+    with.neighbour_list = true;
+    without.neighbour_list = false;
+    if (implicit) with.cell_skin = without.cell_skin = 0.001;  // rebuilds within the fewer steps
+    Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
+    Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
+    const int steps = implicit ? 60 : 300;
+    for (int k = 0; k < steps; ++k) {
+      a.step();
+      b.step();
+    }
+    EXPECT_GT(a.neighbour_list_capacity(), index_t(20));
+    EXPECT_EQ(b.neighbour_list_capacity(), index_t(0));
+    EXPECT_GT(a.neighbour_builds(), 1u);
+    const auto x = a.snapshot(), y = b.snapshot();
+    auto same = [](const auto& u, const auto& v) {
+      return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
+    };
+    const char* what = implicit ? "implicit" : "explicit";
+    EXPECT_TRUE(same(x.pos, y.pos)) << what;
+    EXPECT_TRUE(same(x.vel, y.vel)) << what;
+    EXPECT_TRUE(same(x.vel_s, y.vel_s)) << what;
+    EXPECT_TRUE(same(x.rho, y.rho)) << what;
+    EXPECT_TRUE(same(x.pressure, y.pressure)) << what;
+    EXPECT_TRUE(same(x.solid_volume, y.solid_volume)) << what;
+    EXPECT_EQ(a.dt(), b.dt()) << what;
+    EXPECT_GT(a.diagnostics().max_speed_solid, 1e-3) << what;
+  }
+}
+
 // The 3D slab (periodic across the width) starts uniform across it, so it must do what the 2D column does: the
 // loose column at 6 mm in a 10 cm flume for 0.02 s (the contraction's pore-pressure rise at Point A, the first
 // millimetre of the front), 2D against a 3D slab of the fewest columns the periodic axis allows.

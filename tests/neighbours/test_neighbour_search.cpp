@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/neighbours/neighbour_search.hpp"
 #include "gransph/solver/wall_list.hpp"
 
@@ -70,8 +71,11 @@ Case<D> make_case(unsigned seed, unsigned periodic, int n_random, int reach = 1)
 /// With skin > 0 the cells are (1 + skin) support wide and, after the build, every particle moves by up to
 /// skin * support in a random direction without a rebuild: the stale lists must still find every pair (the
 /// guarantee the solvers' skin check relies on, see neighbour_maintenance.hpp).
+/// With `list`, the loops read Verlet lists (neighbour_list.hpp) built from the positions before the move, with the
+/// cell size as cutoff; then each particle moves at most half that allowance (the skin check's h skin), and the lists
+/// must find the same pairs as brute force and, on open axes, in the order of the cell walk.
 template <int D>
-void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0) {
+void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0, bool list = false) {
   const index_t n = static_cast<index_t>(c.pos.size());
   const auto grid = make_cell_grid<D, real>(c.lo, c.hi, c.periodic, real(c.support * (1 + skin)), c.reach, c.rows);
   std::vector<std::uint8_t> type(n);
@@ -90,11 +94,19 @@ void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0) {
   NeighbourSearch<D> ns;
   ns.configure(grid);
   ns.build(dpos.data(), dtype.data(), did.data(), n);
+  NeighbourList<D> nl;
+  if (list) {  // from the sorted reference positions, as NeighbourMaintenance::rebuild
+    DeviceBuffer<Vec<D, real>> ref(n);
+    gather(ns.permutation(), dpos.data(), ref.data(), n);
+    nl.build(grid, ns.cell_start(), ns.cell_end(), ref.data(), n, real(c.support * (1 + skin)));
+    EXPECT_GE(nl.capacity(), nl.longest());
+    EXPECT_GT(nl.longest(), index_t(1));
+  }
   if (skin > 0) {
     std::mt19937 rng(seed);
     std::normal_distribution<double> g(0.0, 1.0);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    const double reach = 0.999 * skin * double(c.support);
+    const double reach = 0.999 * skin * double(c.support) * (list ? 0.5 : 1.0);
     for (index_t i = 0; i < n; ++i) {
       Vec<D, double> d;
       double len = 0;
@@ -138,6 +150,23 @@ void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0) {
   const auto lh = lists.download();
   const auto ch = counts.download();
   const auto sid_h = sid.download();
+  std::vector<index_t> lh_list, ch_list;
+  if (list) {
+    const NeighbourListView v = nl.view();
+    parallel_for("test_collect_list", n, [=] GRANSPH_HD(index_t a) {
+      index_t k = 0;
+      for_each_neighbour_of(grid, cs, ce, v, P, a, s2, Lanes{}, [&](index_t b, const Vec<D, real>&, real) {
+        L[static_cast<std::size_t>(a) * max_nb + k++] = S[b];
+      });
+      C[a] = k;
+    });
+    lh_list = lists.download();
+    ch_list = counts.download();
+    if (c.periodic == 0) {  // open axes: the order of the cell walk, hence the same sums
+      EXPECT_EQ(lh_list, lh) << "the lists visit the neighbours in another order than the cell walk";
+      EXPECT_EQ(ch_list, ch);
+    }
+  }
   if (c.rows) {  // row ranges visit the same neighbours in the same order as the per-cell loop (the same sums)
     auto cells = grid;
     cells.row_ranges = 0;
@@ -166,6 +195,12 @@ void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0) {
     std::vector<index_t> got(lh.begin() + static_cast<std::ptrdiff_t>(a) * max_nb,
                              lh.begin() + static_cast<std::ptrdiff_t>(a) * max_nb + ch[a]);
     std::sort(got.begin(), got.end());
+    if (list) {
+      std::vector<index_t> from_list(lh_list.begin() + static_cast<std::ptrdiff_t>(a) * max_nb,
+                                     lh_list.begin() + static_cast<std::ptrdiff_t>(a) * max_nb + ch_list[a]);
+      std::sort(from_list.begin(), from_list.end());
+      ASSERT_EQ(from_list, got) << "the Verlet list of particle " << ida << " misses or adds a pair";
+    }
     std::vector<index_t> want;
     for (index_t b = 0; b < n; ++b) {
       const auto r = grid.displacement(c.pos[ida], c.pos[b]);
@@ -214,6 +249,17 @@ TEST(NeighbourSearch, RowRanges3DPeriodicYZHalfCells) {
   check_against_brute_force(with_rows(make_case<3>(34, 6u, 1500, 2)));
 }
 TEST(NeighbourSearch, RowRangesSkin2DPeriodicX) { check_against_brute_force(with_rows(make_case<2>(35, 1u, 800)), 0.2, 5); }
+
+// Verlet lists (sph.neighbour_list): the same pairs after the particles moved within the skin check's allowance.
+TEST(NeighbourSearch, ListSkin2DOpen) { check_against_brute_force(with_rows(make_case<2>(41, 0u, 800)), 0.2, 6, true); }
+TEST(NeighbourSearch, ListSkin2DPeriodicXY) {
+  check_against_brute_force(with_rows(make_case<2>(42, 3u, 800)), 0.1, 7, true);
+}
+TEST(NeighbourSearch, ListSkin3DOpenCells) { check_against_brute_force(make_case<3>(43, 0u, 1500), 0.1, 8, true); }
+TEST(NeighbourSearch, ListSkin3DPeriodicAllHalfCells) {
+  check_against_brute_force(with_rows(make_case<3>(44, 7u, 1500, 2)), 0.1, 9, true);
+}
+TEST(NeighbourSearch, ListWithoutSkin2DPeriodicX) { check_against_brute_force(make_case<2>(45, 1u, 800), 0, 0, true); }
 
 TEST(NeighbourSearch, HalfCellsNeedFivePeriodicCellsAndReachOneOrTwo) {
   Vec<2, real> lo{{0, 0}}, hi{{real(0.24), 1}};  // 4 cells of 0.06 >= 0.05: too few for reach 2

@@ -75,3 +75,33 @@ TEST(DamBreak, PairRecordsGiveTheSameState) {
     EXPECT_GT(a.diagnostics().kinetic_energy, 1.0);  // the surge is moving
   }
 }
+
+// Verlet lists (sph.neighbour_list) against the cell walk, one lane: the same bits (no periodic axis).
+TEST(DamBreak, NeighbourListGivesTheSameState) {
+  for (WallModel wm : {WallModel::adami, WallModel::dynamic}) {
+    DamBreakConfig c;
+    c.dp = 0.05;
+    c.wall_model = wm;
+    auto s = build_dam_break(c);
+    Numerics with, without;
+    with.lanes = without.lanes = 1;
+    with.neighbour_list = true;
+    without.neighbour_list = false;
+    FluidSolver<FluidFeatures<2>> a(s.particles, s.domain, s.model, with);
+    FluidSolver<FluidFeatures<2>> b(s.particles, s.domain, s.model, without);
+    while (a.time() < 0.3) {
+      a.step();
+      b.step();
+    }
+    EXPECT_GT(a.neighbour_list_capacity(), index_t(20));
+    const auto x = a.snapshot(), y = b.snapshot();
+    auto same = [](const auto& u, const auto& v) {
+      return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
+    };
+    EXPECT_TRUE(same(x.pos, y.pos)) << (wm == WallModel::adami ? "adami" : "dynamic");
+    EXPECT_TRUE(same(x.vel, y.vel));
+    EXPECT_TRUE(same(x.rho, y.rho));
+    EXPECT_TRUE(same(x.pressure, y.pressure));
+    EXPECT_GT(a.neighbour_builds(), 1u);
+  }
+}

@@ -13,6 +13,9 @@
 #            side B the defaults, for each of AB_CASES (default: the implicit solve's stored couplings,
 #            GRANSPH_IMPLICIT_COUPLINGS=0 against the table, on the 2 mm collapse with the implicit scheme), each with
 #            its per-stage profile; records in $OUT/abbench.{json,csv};
+#   rte      run time against error of the column collapse (benchmarks/collapse_runtime_vs_error.py) with the builds
+#            RTE_BUILDS ("float=devbin/cc7 double=devbin/cc7d"), spacings RTE_DP, to RTE_T_END s; CSV and figure
+#            under $OUT/rte;
 #   collapse validation/device/collapse_runs.sh SERIAL=1 with COLLAPSE_RUNS, COLLAPSE_SHARE s each (runs/ carried back
 #            as $OUT/collapse/runs.tar.gz for the next call).
 #   PARTS="tests bench hold collapse" BUDGET=560 validation/device/call_hold_and_collapse.sh
@@ -114,6 +117,16 @@ part_hold() {
   fi
 }
 
+part_rte() {
+  local builds=""; for b in ${RTE_BUILDS:-float=$B}; do builds="$builds --build $b"; done
+  # shellcheck disable=SC2086
+  MPLBACKEND=Agg timeout $(( $(left) - 20 )) python3 benchmarks/collapse_runtime_vs_error.py $builds \
+    --dp ${RTE_DP:-0.006 0.004 0.003 0.002 0.0015} --t-end "${RTE_T_END:-0.6}" --out "$OUT/rte" > res/rte.log 2>&1
+  log "rte rc $?"
+  tail -14 res/rte.log | tee -a "$OUT/summary.txt"
+  cp res/rte.log "$OUT/rte/" 2>/dev/null
+}
+
 part_collapse() {
   share=$(( ($(left) - 40) / $(echo $COLLAPSE_RUNS | wc -w) ))
   [ "$share" -gt "$COLLAPSE_SHARE" ] && share=$COLLAPSE_SHARE
@@ -130,8 +143,8 @@ part_collapse() {
 
 for part in $PARTS; do
   case $part in
-    tests|bench|abbench|hold|collapse) "part_$part" ;;
-    *) log "unknown part '$part' (tests, bench, abbench, hold, collapse)" ;;
+    tests|bench|abbench|hold|rte|collapse) "part_$part" ;;
+    *) log "unknown part '$part' (tests, bench, abbench, hold, rte, collapse)" ;;
   esac
 done
 log "done in $(now) s"

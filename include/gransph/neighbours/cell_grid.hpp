@@ -2,6 +2,7 @@
 /// @brief Uniform cell grid for the neighbour search: cell coordinates, linear cell index, periodic images.
 #pragma once
 
+#include <cstddef>
 #include <cmath>
 #include <type_traits>
 
@@ -71,6 +72,15 @@ struct CellGrid {
     }
     return x;
   }
+};
+
+/// A Verlet neighbour list on the device (neighbour_list.hpp): row a holds, in the order of the cell walk, the
+/// particles that lay within the cell size (support plus skin) of particle a at the last rebuild. Null index: no
+/// list, the loops walk the cells.
+struct NeighbourListView {
+  const index_t* index = nullptr;  ///< index[a * capacity + k] for k < count[a]
+  const index_t* count = nullptr;  ///< entries of row a
+  index_t capacity = 0;            ///< row length
 };
 
 /// Sentinel for an empty cell in the cell start table.
@@ -211,6 +221,29 @@ template <int D, class T, class Fn>
 GRANSPH_INLINE void for_each_neighbour(const CellGrid<D, T>& g, const index_t* cell_start, const index_t* cell_end,
                                        const Vec<D, T>* pos, const Vec<D, T>& xa, T support2, const Lanes& lanes,
                                        Fn&& fn) {
+  detail::for_each_neighbour_dispatch(g, cell_start, cell_end, pos, xa, support2, fn, lanes.lane, lanes.size);
+}
+
+/// The neighbour loop of particle a (a team's share, as above), over its Verlet list when `list` holds one and over
+/// the cells otherwise. Both visit the same particles in the same order (ascending sorted index, except where a row
+/// wraps around a periodic axis), so one lane gives the same sums to the bit; the list only skips the candidates that
+/// were beyond the cell size at the rebuild, and the cell-range lookups.
+template <int D, class T, class Fn>
+GRANSPH_INLINE void for_each_neighbour_of(const CellGrid<D, T>& g, const index_t* cell_start, const index_t* cell_end,
+                                          const NeighbourListView& list, const Vec<D, T>* pos, index_t a, T support2,
+                                          const Lanes& lanes, Fn&& fn) {
+  const Vec<D, T> xa = pos[a];
+  if (list.index) {
+    const index_t* row = list.index + static_cast<std::size_t>(a) * list.capacity;
+    const index_t count = list.count[a];
+    for (index_t k = static_cast<index_t>(lanes.lane); k < count; k += static_cast<index_t>(lanes.size)) {
+      const index_t b = row[k];
+      const Vec<D, T> r = g.displacement(xa, pos[b]);
+      const T r2 = norm2(r);
+      if (r2 < support2) fn(b, r, r2);
+    }
+    return;
+  }
   detail::for_each_neighbour_dispatch(g, cell_start, cell_end, pos, xa, support2, fn, lanes.lane, lanes.size);
 }
 

@@ -49,6 +49,9 @@ struct Numerics {
   /// 1: cells of (1 + skin) 2h, 3^D visited; 2: half that, 5^D visited; 0: by dimension (cells_per_support_for)
   int cells_per_support = 0;
   bool row_ranges = true;           ///< neighbour loops take each row of cells as one particle range
+  /// Neighbour loops over Verlet lists built at every rebuild (neighbour_list.hpp) instead of the cells; same pairs
+  /// and, with one lane, the same sums (the order differs only where a row wraps around a periodic axis).
+  bool neighbour_list = true;
   bool wall_no_tension = true;      ///< Adami walls: extrapolated fluid pressure floored at p_background
   int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n)
   int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
@@ -181,7 +184,7 @@ class FluidSolver {
                                     cells_per_support_for(num_.cells_per_support, D),
                                     num_.row_ranges);
     store_.upload(particles);
-    nb_.configure(grid_, model_.h, num_.cell_skin, num_.rebuild_every_step);
+    nb_.configure(grid_, model_.h, num_.cell_skin, num_.rebuild_every_step, num_.neighbour_list);
     n_ = store_.size();
     const index_t walls = count_walls(particles.type);
     resolve_teams(num_, n_, walls);
@@ -230,6 +233,8 @@ class FluidSolver {
   const CellGrid<D, real>& grid() const { return grid_; }
   const Domain<D>& domain() const { return domain_; }
   std::uint64_t neighbour_builds() const { return nb_.builds(); }
+  /// The neighbour lists in use (sph.neighbour_list): row length, 0 when the loops walk the cells.
+  index_t neighbour_list_capacity() const { return nb_.list_capacity(); }
 
   /// Runs the watchdog on the present state (e.g. the initial one, before anything is written): throws
   /// NumericalError naming the first bad particle.
@@ -423,7 +428,7 @@ class FluidSolver {
       for_walls(walls_, num_, n_, "adami_wall_state",
                 kernels::AdamiWallState<D>{v, grid_, nb_.cell_start(), nb_.cell_end(),
                                            SmoothingKernel<D, real>(model_.kernel, model_.h), model_.eos,
-                                           model_.gravity, num_.wall_no_tension, pair_.data()});
+                                           model_.gravity, num_.wall_no_tension, pair_.data(), nb_.list()});
     }
   }
   void compute_rates() {
@@ -431,7 +436,7 @@ class FluidSolver {
     update_pressure();
     parallel_for_lanes("fluid_rates", n_, num_.lanes,
                        kernels::FluidRates<D>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_,
-                                              pair_.data()});
+                                              pair_.data(), nb_.list()});
   }
   void choose_dt() {
     if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps

@@ -68,7 +68,7 @@ class GranularSolver {
     HostParticles<D> p = particles;
     if (!kTwoPhase) p.vel_s.clear();
     store_.upload(p);
-    nb_.configure(grid_, m_.h, num_.cell_skin, num_.rebuild_every_step);
+    nb_.configure(grid_, m_.h, num_.cell_skin, num_.rebuild_every_step, num_.neighbour_list);
     n_ = store_.size();
     const index_t walls = count_walls(p.type);
     resolve_teams(num_, n_, walls);
@@ -133,6 +133,8 @@ class GranularSolver {
   const GranularModel<D>& model() const { return m_; }
   const Domain<D>& domain() const { return domain_; }
   std::uint64_t neighbour_builds() const { return nb_.builds(); }
+  /// The neighbour lists in use (sph.neighbour_list): row length, 0 when the loops walk the cells.
+  index_t neighbour_list_capacity() const { return nb_.list_capacity(); }
   /// Implicit solid viscosity: conjugate-gradient iterations of the last solve, their total, the largest relative
   /// residual at exit so far (0 when the scheme is explicit).
   int implicit_iterations() const { return cg_last_iterations_; }
@@ -175,12 +177,13 @@ class GranularSolver {
                                                 n_};
       const index_t* cs = nb_.cell_start();
       const index_t* ce = nb_.cell_end();
+      const NeighbourListView nl = nb_.list();
       Vec<D, real>* x = Fluid ? p.vel : p.vel_s;
       parallel_for("implicit_visc_setup", n_,
-                   kernels::ImplicitViscositySetup<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt});
+                   kernels::ImplicitViscositySetup<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt, nl});
       // A x of the explicit-step velocity, the first guess
       parallel_for("implicit_visc_apply", n_,
-                   kernels::ImplicitViscosityApply<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt, x, w.adir});
+                   kernels::ImplicitViscosityApply<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt, x, w.adir, nl});
       const kernels::ImplicitViscosityControl c{cg_sums_.data(), cg_pap_.data(), cg_active_.data(),
                                                 cg_outcome_.data(), double(m_.implicit_tolerance),
                                                 m_.implicit_max_iterations};
@@ -198,7 +201,7 @@ class GranularSolver {
       const int read_every = mode > 0 ? mode : std::max(1, guess / 8);
       int active = 1;
       if (mode == 1) cg_active_.copy_out(&active, 0, 1);
-      const kernels::ImplicitViscosityApply<Fluid, D> apply_dir{p, g, w, grid_, cs, ce, m_, dt, w.dir, w.adir};
+      const kernels::ImplicitViscosityApply<Fluid, D> apply_dir{p, g, w, grid_, cs, ce, m_, dt, w.dir, w.adir, nl};
       for (int k = 0, next_read = first_read; active && k < m_.implicit_max_iterations;) {
         transform_reduce_index_into(n_, kernels::ImplicitViscosityApplyCurvature<Fluid, D>{apply_dir, c, k}, 0.0,
                                     thrust::plus<double>(), c.pap + k);
@@ -547,18 +550,19 @@ class GranularSolver {
     auto g = view();
     const index_t* cs = nb_.cell_start();
     const index_t* ce = nb_.cell_end();
+    const NeighbourListView nl = nb_.list();
     if constexpr (kTwoPhase) {
       parallel_for("two_phase_state", n_, kernels::TwoPhaseState<D>{p, g, m_});
     } else {
       parallel_for("dry_state", n_, DryState{p, g, m_.rho_s});
     }
     const int L = num_.lanes;  // resolved from "auto" in the constructor
-    for_walls(walls_, num_, n_, "granular_walls_a", kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension});
+    for_walls(walls_, num_, n_, "granular_walls_a", kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension, nl});
     parallel_for_lanes("granular_strain", n_, L,
-                       kernels::GranularStrain<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{p, g, grid_, cs, ce, m_});
+                       kernels::GranularStrain<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{p, g, grid_, cs, ce, m_, nl});
     if constexpr (!kTwoPhase) parallel_for("dry_pressure", n_, DryPressure{p, g});
-    for_walls(walls_, num_, n_, "granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_});
-    parallel_for_lanes("granular_rates", n_, L, kernels::GranularRates<D, kTwoPhase>{p, g, grid_, cs, ce, m_, alpha_av_});
+    for_walls(walls_, num_, n_, "granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_, nl});
+    parallel_for_lanes("granular_rates", n_, L, kernels::GranularRates<D, kTwoPhase>{p, g, grid_, cs, ce, m_, alpha_av_, nl});
   }
 
  public:

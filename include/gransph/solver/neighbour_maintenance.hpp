@@ -12,6 +12,7 @@
 #include <cmath>
 #include <vector>
 
+#include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/neighbours/neighbour_search.hpp"
 #include "gransph/solver/domain.hpp"
 
@@ -22,10 +23,15 @@ template <int D>
 class NeighbourMaintenance {
  public:
   /// `every_step` rebuilds before every step (the reference behaviour); otherwise the skin check decides.
-  void configure(const CellGrid<D, real>& grid, real h, double skin, bool every_step) {
+  /// `list` also builds a Verlet list at every rebuild (neighbour_list.hpp; not with every-step rebuilds, where
+  /// it would be built for one step).
+  void configure(const CellGrid<D, real>& grid, real h, double skin, bool every_step, bool list = false) {
     ns_.configure(grid);
     threshold_ = double(h) * skin;
     every_step_ = every_step || !(skin > 0);
+    use_list_ = list && !every_step_;
+    // the cell size (what the cells guarantee to hold), and a little round-off to spare
+    cutoff_ = real(2) * h * real(1.0 + skin) * real(1.00001);
     due_ = true;
   }
 
@@ -42,6 +48,7 @@ class NeighbourMaintenance {
     ns_.build(v.pos, v.type, v.id, n);
     store.reorder(ns_.permutation());
     ref_.copy_from(store.pos);
+    build_list(n);
     due_ = false;
   }
 
@@ -62,6 +69,7 @@ class NeighbourMaintenance {
     DeviceBuffer<Vec<D, real>> tmp(n);
     gather(ns_.permutation(), ref_.data(), tmp.data(), n);
     ref_.swap(tmp);
+    build_list(n);  // from the reference positions, as the interrupted run built it
     due_ = false;
   }
 
@@ -78,13 +86,26 @@ class NeighbourMaintenance {
   const Vec<D, real>* reference_data() const { return ref_.data(); }
   const index_t* cell_start() const { return ns_.cell_start(); }
   const index_t* cell_end() const { return ns_.cell_end(); }
+  /// The Verlet lists for the neighbour loops (for_each_neighbour_of); empty (walk the cells) when not in use.
+  NeighbourListView list() const { return use_list_ ? list_.view() : NeighbourListView{}; }
+  bool uses_list() const { return use_list_; }
+  /// Row length of the lists (0 when not in use) and the longest row of the last build.
+  index_t list_capacity() const { return use_list_ ? list_.capacity() : 0; }
+  index_t list_longest() const { return use_list_ ? list_.longest() : 0; }
   std::uint64_t builds() const { return ns_.builds(); }
 
  private:
+  void build_list(index_t n) {
+    if (use_list_) list_.build(ns_.grid(), ns_.cell_start(), ns_.cell_end(), ref_.data(), n, cutoff_);
+  }
+
   NeighbourSearch<D> ns_;
+  NeighbourList<D> list_;
   DeviceBuffer<Vec<D, real>> ref_;
   double threshold_ = 0;
   bool every_step_ = true;
+  bool use_list_ = false;
+  real cutoff_ = 0;
   bool due_ = true;
 };
 

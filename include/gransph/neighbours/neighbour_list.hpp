@@ -1,0 +1,84 @@
+/// @file neighbour_list.hpp
+/// @brief Verlet neighbour lists built from the cell lists at every rebuild (sph.neighbour_list).
+///
+/// Between two rebuilds no particle moves more than h skin from its reference position (the displacement check of
+/// neighbour_maintenance.hpp), so every pair closer than the support 2h now was closer than 2h + 2h skin, the cell
+/// size, at the rebuild. The list keeps, per particle, those candidates of the cell walk, in its order; the force
+/// passes then read one index per candidate instead of walking 3^D (or 5^D) cells, and test ~(1.1)^D x the kernel's
+/// neighbours instead of the cells' 3^D/(pi or 4 pi/3) x as many. The rows are fixed length (the capacity, grown
+/// when a rebuild finds a fuller row), particle-major, so a team's lanes read consecutive entries.
+#pragma once
+
+#include <algorithm>
+
+#include "gransph/core/algorithms.hpp"
+#include "gransph/core/buffer.hpp"
+#include "gransph/neighbours/cell_grid.hpp"
+
+namespace gransph {
+
+namespace detail {
+/// Fills row a with the particles of the cell walk within `cutoff2` of particle a (a itself included, as in the
+/// walk); counts all of them, so that a row longer than the capacity is seen.
+template <int D>
+struct FillNeighbourList {
+  CellGrid<D, real> grid;
+  const index_t* cell_start;
+  const index_t* cell_end;
+  const Vec<D, real>* pos;
+  real cutoff2;
+  index_t* index;
+  index_t* count;
+  index_t capacity;
+  GRANSPH_HD void operator()(index_t a) const {
+    index_t c = 0;
+    index_t* row = index + static_cast<std::size_t>(a) * capacity;
+    for_each_neighbour(grid, cell_start, cell_end, pos, pos[a], cutoff2, [&](index_t b, const Vec<D, real>&, real) {
+      if (c < capacity) row[c] = b;
+      ++c;
+    });
+    count[a] = c;
+  }
+};
+struct RowLength {
+  const index_t* count;
+  GRANSPH_HD double operator()(index_t i) const { return double(count[i]); }
+};
+}  // namespace detail
+
+/// The neighbour lists of one (sub)domain's particles, in their sorted order.
+template <int D>
+class NeighbourList {
+ public:
+  /// Builds the rows from the cell lists of `grid` (cell_start/end over the sorted positions `pos`). One
+  /// max-reduction per build checks the capacity; a fuller row grows it (with 1/8 to spare) and the build is redone.
+  void build(const CellGrid<D, real>& grid, const index_t* cell_start, const index_t* cell_end,
+             const Vec<D, real>* pos, index_t n, real cutoff) {
+    count_.resize(n);
+    const real cutoff2 = cutoff * cutoff;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (index_.size() < static_cast<std::size_t>(n) * capacity_) index_.resize(static_cast<std::size_t>(n) * capacity_);
+      parallel_for("neighbour_list", n,
+                   detail::FillNeighbourList<D>{grid, cell_start, cell_end, pos, cutoff2, index_.data(), count_.data(),
+                                                capacity_});
+      longest_ = static_cast<index_t>(reduce_max<double>(n, detail::RowLength{count_.data()}, 0.0));
+      if (longest_ <= capacity_) break;
+      capacity_ = longest_ + longest_ / 8 + 4;
+    }
+    ++builds_;
+  }
+
+  NeighbourListView view() const { return NeighbourListView{index_.data(), count_.data(), capacity_}; }
+  index_t capacity() const { return capacity_; }
+  /// Longest row of the last build.
+  index_t longest() const { return longest_; }
+  std::uint64_t builds() const { return builds_; }
+
+ private:
+  DeviceBuffer<index_t> index_, count_;
+  index_t capacity_ = 0;
+  index_t longest_ = 0;
+  std::uint64_t builds_ = 0;
+};
+
+}  // namespace gransph
