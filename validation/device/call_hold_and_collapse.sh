@@ -73,6 +73,7 @@ part_abbench() {
     local c="${spec%%:*}" o="${spec#*:}"
     local sets=""; for kv in ${o//,/ }; do sets="$sets -s $kv"; done
     for side in A B; do
+      [ "$(left)" -gt "${AB_RESERVE:-25}" ] || { log "abbench $c $side skipped: no time left"; continue; }
       local e="" sa=""
       if [ "$side" = A ]; then
         e="$envs"; for kv in ${seta//,/ }; do sa="$sa -s $kv"; done
@@ -125,6 +126,16 @@ part_rte() {
   log "rte rc $?"
   tail -14 res/rte.log | tee -a "$OUT/summary.txt"
   cp res/rte.log "$OUT/rte/" 2>/dev/null
+  # the Poiseuille flow (against its series solution), where the builds carry gransph_poiseuille
+  local pb=""; for b in ${RTE_BUILDS:-float=$B}; do [ -x "${b#*=}/problems/poiseuille/gransph_poiseuille" ] && pb="$pb --build $b"; done
+  if [ -n "$pb" ] && [ "$(left)" -gt 40 ]; then
+    # shellcheck disable=SC2086
+    MPLBACKEND=Agg timeout $(( $(left) - 15 )) python3 benchmarks/runtime_vs_error.py $pb --across ${RTE_ACROSS:-10 20 40 80} \
+      --out "$OUT/rte" > res/rte-poiseuille.log 2>&1
+    log "rte poiseuille rc $?"
+    tail -10 res/rte-poiseuille.log | tee -a "$OUT/summary.txt"
+    cp res/rte-poiseuille.log "$OUT/rte/" 2>/dev/null
+  fi
 }
 
 part_collapse() {
