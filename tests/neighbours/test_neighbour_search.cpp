@@ -259,6 +259,9 @@ TEST(NeighbourSearch, ListSkin3DOpenCells) { check_against_brute_force(make_case
 TEST(NeighbourSearch, ListSkin3DPeriodicAllHalfCells) {
   check_against_brute_force(with_rows(make_case<3>(44, 7u, 1500, 2)), 0.1, 9, true);
 }
+TEST(NeighbourSearch, ListSkin3DOpenHalfCellsRows) {  // the 3D default (two cells per support, rows): same order too
+  check_against_brute_force(with_rows(make_case<3>(46, 0u, 1500, 2)), 0.1, 10, true);
+}
 TEST(NeighbourSearch, ListWithoutSkin2DPeriodicX) { check_against_brute_force(make_case<2>(45, 1u, 800), 0, 0, true); }
 
 TEST(NeighbourSearch, HalfCellsNeedFivePeriodicCellsAndReachOneOrTwo) {

@@ -70,6 +70,14 @@ class NeighbourList {
     ++builds_;
   }
 
+  /// Frees the rows (the loops then walk the cells).
+  void release() {
+    index_.resize(0);
+    count_.resize(0);
+    capacity_ = 0;
+    longest_ = 0;
+  }
+
   NeighbourListView view() const { return NeighbourListView{index_.data(), count_.data(), capacity_}; }
   index_t capacity() const { return capacity_; }
   /// Longest row of the last build.

@@ -5,11 +5,14 @@
 /// closer than the support 2h as long as no particle has moved more than 2h skin from x_ref (the query side uses
 /// the current position). The lists (and the particle order) are therefore rebuilt only when the largest
 /// displacement since the last build, plus twice the motion of one step, exceeds half that allowance, h skin: the
-/// other half is the margin for the half-step positions of the predictor. The check is one max-reduction that the
+/// other half is the cells' spare margin. The Verlet lists (neighbour_list.hpp) use all of h skin, since a pair's
+/// distance changes by the motion of both particles. The check is one max-reduction that the
 /// solvers fuse with their watchdog, so it costs no extra pass or host round trip.
 #pragma once
 
 #include <cmath>
+#include <exception>
+#include <iostream>
 #include <vector>
 
 #include "gransph/neighbours/neighbour_list.hpp"
@@ -95,8 +98,21 @@ class NeighbourMaintenance {
   std::uint64_t builds() const { return ns_.builds(); }
 
  private:
+  /// Builds the Verlet lists; if their memory cannot be had (a rebuild that finds longer rows on a full card), the
+  /// run goes on walking the cells (the same pairs; on the GPU with teams of lanes the sums differ by round-off).
   void build_list(index_t n) {
-    if (use_list_) list_.build(ns_.grid(), ns_.cell_start(), ns_.cell_end(), ref_.data(), n, cutoff_);
+    if (!use_list_) return;
+    try {
+      list_.build(ns_.grid(), ns_.cell_start(), ns_.cell_end(), ref_.data(), n, cutoff_);
+    } catch (const std::exception& e) {
+#if defined(GRANSPH_BACKEND_CUDA)
+      (void)cudaGetLastError();  // a failed cudaMalloc is not sticky: clear it so later launches do not report it
+#endif
+      list_.release();
+      use_list_ = false;
+      std::cerr << "warning: no memory for the neighbour lists (" << e.what()
+                << "); the neighbour loops walk the cells from now on (sph.neighbour_list false saves it)\n";
+    }
   }
 
   NeighbourSearch<D> ns_;
