@@ -63,6 +63,25 @@ CollapseRun run_case(const std::string& which, double c1K, double t_end, double 
               "the gate %.3g m/s\n", which.c_str(), c1K, r.front0, r.front, r.p_min, r.p_max, r.max_speed_before_gate);
   return r;
 }
+
+template <class V>
+bool same_bits(const V& u, const V& v) {
+  return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
+}
+
+/// Two runs that must be the same to the bit (an option that only repacks or reorders the work): every field of the
+/// state and the time step, compared bit for bit, of a column that is moving (not a state at rest).
+void expect_same_state(Solver& a, Solver& b, const char* what) {
+  const auto x = a.snapshot(), y = b.snapshot();
+  EXPECT_TRUE(same_bits(x.pos, y.pos)) << what;
+  EXPECT_TRUE(same_bits(x.vel, y.vel)) << what;
+  EXPECT_TRUE(same_bits(x.vel_s, y.vel_s)) << what;
+  EXPECT_TRUE(same_bits(x.rho, y.rho)) << what;
+  EXPECT_TRUE(same_bits(x.pressure, y.pressure)) << what;
+  EXPECT_TRUE(same_bits(x.solid_volume, y.solid_volume)) << what;
+  EXPECT_EQ(a.dt(), b.dt()) << what;
+  EXPECT_GT(a.diagnostics().max_speed_solid, 1e-3) << what;
+}
 }  // namespace
 
 TEST(ColumnCollapse, StaticBehindTheGateThenCollapses) {
@@ -127,19 +146,8 @@ TEST(ColumnCollapse, PairRecordsGiveTheSameState) {
     b.step();
   }
   EXPECT_GT(a.neighbour_builds(), 1u);
-  const auto x = a.snapshot(), y = b.snapshot();
-  ASSERT_EQ(x.size(), y.size());
-  auto same = [](const auto& u, const auto& v) {
-    return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
-  };
-  EXPECT_TRUE(same(x.pos, y.pos));
-  EXPECT_TRUE(same(x.vel, y.vel));
-  EXPECT_TRUE(same(x.vel_s, y.vel_s));
-  EXPECT_TRUE(same(x.rho, y.rho));
-  EXPECT_TRUE(same(x.pressure, y.pressure));
-  EXPECT_TRUE(same(x.solid_volume, y.solid_volume));
-  EXPECT_EQ(a.dt(), b.dt());
-  EXPECT_GT(a.diagnostics().max_speed_solid, 1e-3);  // the column is moving: the comparison is not of a state at rest
+  ASSERT_EQ(a.size(), b.size());
+  expect_same_state(a, b, "");
 }
 
 // Verlet lists (sph.neighbour_list) against the cell walk: the same pairs in the same order (the flume has no
@@ -169,19 +177,7 @@ TEST(ColumnCollapse, NeighbourListGivesTheSameState) {
     EXPECT_GT(a.neighbour_list_capacity(), index_t(20));
     EXPECT_EQ(b.neighbour_list_capacity(), index_t(0));
     EXPECT_GT(a.neighbour_builds(), 1u);
-    const auto x = a.snapshot(), y = b.snapshot();
-    auto same = [](const auto& u, const auto& v) {
-      return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
-    };
-    const char* what = implicit ? "implicit" : "explicit";
-    EXPECT_TRUE(same(x.pos, y.pos)) << what;
-    EXPECT_TRUE(same(x.vel, y.vel)) << what;
-    EXPECT_TRUE(same(x.vel_s, y.vel_s)) << what;
-    EXPECT_TRUE(same(x.rho, y.rho)) << what;
-    EXPECT_TRUE(same(x.pressure, y.pressure)) << what;
-    EXPECT_TRUE(same(x.solid_volume, y.solid_volume)) << what;
-    EXPECT_EQ(a.dt(), b.dt()) << what;
-    EXPECT_GT(a.diagnostics().max_speed_solid, 1e-3) << what;
+    expect_same_state(a, b, implicit ? "implicit" : "explicit");
   }
 }
 

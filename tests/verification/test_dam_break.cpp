@@ -44,64 +44,58 @@ TEST(DamBreak, RunsStablyAndConservesMass) {
   EXPECT_LT(t_reach, 0.85);
 }
 
-// The packed neighbour records (numerics.pair_records, kernels/pair_state.cuh) are copies of mass, density, pressure
-// and velocity: the surge is the same to the bit with and without them, with Adami walls and with dynamic ones.
-TEST(DamBreak, PairRecordsGiveTheSameState) {
+namespace {
+template <class V>
+bool same_bits(const V& u, const V& v) {
+  return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
+}
+
+/// Runs the surge to 0.3 s with two numerics that must give the same state, for both wall models, and compares the
+/// states bit for bit; `check` adds the test's own expectations on the two solvers.
+template <class Check>
+void expect_same_surge(Numerics with, Numerics without, Check check) {
   for (WallModel wm : {WallModel::adami, WallModel::dynamic}) {
     DamBreakConfig c;
     c.dp = 0.05;
     c.wall_model = wm;
     auto s = build_dam_break(c);
-    Numerics with, without;
-    with.pair_records = true;
-    without.pair_records = false;
     FluidSolver<FluidFeatures<2>> a(s.particles, s.domain, s.model, with);
     FluidSolver<FluidFeatures<2>> b(s.particles, s.domain, s.model, without);
-    EXPECT_TRUE(a.pair_records());
-    EXPECT_FALSE(b.pair_records());
     while (a.time() < 0.3) {
       a.step();
       b.step();
     }
     const auto x = a.snapshot(), y = b.snapshot();
-    auto same = [](const auto& u, const auto& v) {
-      return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
-    };
-    EXPECT_TRUE(same(x.pos, y.pos)) << (wm == WallModel::adami ? "adami" : "dynamic");
-    EXPECT_TRUE(same(x.vel, y.vel));
-    EXPECT_TRUE(same(x.rho, y.rho));
-    EXPECT_TRUE(same(x.pressure, y.pressure));
+    EXPECT_TRUE(same_bits(x.pos, y.pos)) << (wm == WallModel::adami ? "adami" : "dynamic");
+    EXPECT_TRUE(same_bits(x.vel, y.vel));
+    EXPECT_TRUE(same_bits(x.rho, y.rho));
+    EXPECT_TRUE(same_bits(x.pressure, y.pressure));
     EXPECT_GT(a.neighbour_builds(), 1u);
-    EXPECT_GT(a.diagnostics().kinetic_energy, 1.0);  // the surge is moving
+    check(a, b);
   }
+}
+}  // namespace
+
+// The packed neighbour records (numerics.pair_records, kernels/pair_state.cuh) are copies of mass, density, pressure
+// and velocity: the surge is the same to the bit with and without them, with Adami walls and with dynamic ones.
+TEST(DamBreak, PairRecordsGiveTheSameState) {
+  Numerics with, without;
+  with.pair_records = true;
+  without.pair_records = false;
+  expect_same_surge(with, without, [](auto& a, auto& b) {
+    EXPECT_TRUE(a.pair_records());
+    EXPECT_FALSE(b.pair_records());
+    EXPECT_GT(a.diagnostics().kinetic_energy, 1.0);  // the surge is moving
+  });
 }
 
 // Verlet lists (sph.neighbour_list) against the cell walk, one lane: the same bits (no periodic axis).
 TEST(DamBreak, NeighbourListGivesTheSameState) {
-  for (WallModel wm : {WallModel::adami, WallModel::dynamic}) {
-    DamBreakConfig c;
-    c.dp = 0.05;
-    c.wall_model = wm;
-    auto s = build_dam_break(c);
-    Numerics with, without;
-    with.lanes = without.lanes = 1;
-    with.neighbour_list = true;
-    without.neighbour_list = false;
-    FluidSolver<FluidFeatures<2>> a(s.particles, s.domain, s.model, with);
-    FluidSolver<FluidFeatures<2>> b(s.particles, s.domain, s.model, without);
-    while (a.time() < 0.3) {
-      a.step();
-      b.step();
-    }
+  Numerics with, without;
+  with.lanes = without.lanes = 1;
+  with.neighbour_list = true;
+  without.neighbour_list = false;
+  expect_same_surge(with, without, [](auto& a, auto&) {
     EXPECT_GT(a.neighbour_list_capacity(), index_t(20));
-    const auto x = a.snapshot(), y = b.snapshot();
-    auto same = [](const auto& u, const auto& v) {
-      return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
-    };
-    EXPECT_TRUE(same(x.pos, y.pos)) << (wm == WallModel::adami ? "adami" : "dynamic");
-    EXPECT_TRUE(same(x.vel, y.vel));
-    EXPECT_TRUE(same(x.rho, y.rho));
-    EXPECT_TRUE(same(x.pressure, y.pressure));
-    EXPECT_GT(a.neighbour_builds(), 1u);
-  }
+  });
 }

@@ -87,15 +87,22 @@ struct NeighbourListView {
 constexpr index_t kEmptyCell = 0xffffffffu;
 
 namespace detail {
+/// Calls fn(b, r_ab, r2) if candidate b lies within the support: the one distance test of the cell walk and of the
+/// Verlet lists, so that both pass the same pairs with the same r.
+template <int D, class T, class Fn>
+GRANSPH_INLINE void visit_candidate(const CellGrid<D, T>& g, const Vec<D, T>* pos, const Vec<D, T>& xa, T support2,
+                                    Fn& fn, index_t b) {
+  const Vec<D, T> r = g.displacement(xa, pos[b]);
+  const T r2 = norm2(r);
+  if (r2 < support2) fn(b, r, r2);
+}
+
 /// Calls fn for the particles first, first + stride, ... of the sorted range [s, e) that lie within the support.
 template <int D, class T, class Fn, class First, class Stride>
 GRANSPH_INLINE void visit_range(const CellGrid<D, T>& g, const Vec<D, T>* pos, const Vec<D, T>& xa, T support2,
                                 Fn& fn, index_t s, index_t e, First first, Stride stride) {
-  for (index_t b = s + static_cast<index_t>(first); b < e; b += static_cast<index_t>(stride)) {
-    const Vec<D, T> r = g.displacement(xa, pos[b]);
-    const T r2 = norm2(r);
-    if (r2 < support2) fn(b, r, r2);
-  }
+  for (index_t b = s + static_cast<index_t>(first); b < e; b += static_cast<index_t>(stride))
+    visit_candidate(g, pos, xa, support2, fn, b);
 }
 
 /// The neighbour loop over the (2R + 1)^D cells around the cell coordinate ca; inside each cell it visits the
@@ -236,12 +243,8 @@ GRANSPH_INLINE void for_each_neighbour_of(const CellGrid<D, T>& g, const index_t
   if (list.index) {
     const index_t* row = list.index + static_cast<std::size_t>(a) * list.capacity;
     const index_t count = list.count[a];
-    for (index_t k = static_cast<index_t>(lanes.lane); k < count; k += static_cast<index_t>(lanes.size)) {
-      const index_t b = row[k];
-      const Vec<D, T> r = g.displacement(xa, pos[b]);
-      const T r2 = norm2(r);
-      if (r2 < support2) fn(b, r, r2);
-    }
+    for (index_t k = static_cast<index_t>(lanes.lane); k < count; k += static_cast<index_t>(lanes.size))
+      detail::visit_candidate(g, pos, xa, support2, fn, row[k]);
     return;
   }
   detail::for_each_neighbour_dispatch(g, cell_start, cell_end, pos, xa, support2, fn, lanes.lane, lanes.size);

@@ -3,15 +3,13 @@
 ///
 /// Between two rebuilds no particle moves more than h skin from its reference position (the displacement check of
 /// neighbour_maintenance.hpp), so every pair closer than the support 2h now was closer than 2h + 2h skin, the cell
-/// size, at the rebuild (the rule's margin for a step is 2 |u|max dt: a particle whose speed more than doubles
-/// within one step can overshoot h skin a little, and a pair it misses then lies at the edge of the support, where
-/// the kernel is ~0; docs/numerics.md). The list keeps, per particle, those candidates of the cell walk, in its order; the force
+/// size, at the rebuild (the rule's margin for a step is 2 |u|max dt of the step before: a particle that moves more
+/// than twice as far in the next step can overshoot h skin a little, and a pair it misses then lies at the edge of
+/// the support, where the kernel is ~0; docs/numerics.md). The list keeps, per particle, those candidates of the cell walk, in its order; the force
 /// passes then read one index per candidate instead of walking 3^D (or 5^D) cells, and test ~(1.1)^D x the kernel's
 /// neighbours instead of the cells' 3^D/(pi or 4 pi/3) x as many. The rows are fixed length (the capacity, grown
 /// when a rebuild finds a fuller row), particle-major, so a team's lanes read consecutive entries.
 #pragma once
-
-#include <algorithm>
 
 #include "gransph/core/algorithms.hpp"
 #include "gransph/core/buffer.hpp"
@@ -67,7 +65,6 @@ class NeighbourList {
       if (longest_ <= capacity_) break;
       capacity_ = longest_ + longest_ / 8 + 4;
     }
-    ++builds_;
   }
 
   /// Frees the rows (the loops then walk the cells).
@@ -82,13 +79,11 @@ class NeighbourList {
   index_t capacity() const { return capacity_; }
   /// Longest row of the last build.
   index_t longest() const { return longest_; }
-  std::uint64_t builds() const { return builds_; }
 
  private:
   DeviceBuffer<index_t> index_, count_;
   index_t capacity_ = 0;
   index_t longest_ = 0;
-  std::uint64_t builds_ = 0;
 };
 
 }  // namespace gransph

@@ -91,10 +91,8 @@ class NeighbourMaintenance {
   const index_t* cell_end() const { return ns_.cell_end(); }
   /// The Verlet lists for the neighbour loops (for_each_neighbour_of); empty (walk the cells) when not in use.
   NeighbourListView list() const { return use_list_ ? list_.view() : NeighbourListView{}; }
-  bool uses_list() const { return use_list_; }
-  /// Row length of the lists (0 when not in use) and the longest row of the last build.
+  /// Row length of the lists (0 when not in use).
   index_t list_capacity() const { return use_list_ ? list_.capacity() : 0; }
-  index_t list_longest() const { return use_list_ ? list_.longest() : 0; }
   std::uint64_t builds() const { return ns_.builds(); }
 
  private:
