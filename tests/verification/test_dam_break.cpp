@@ -89,10 +89,13 @@ TEST(DamBreak, PairRecordsGiveTheSameState) {
   });
 }
 
-// Verlet lists (sph.neighbour_list) against the cell walk, one lane: the same bits (no periodic axis).
+// Verlet lists (sph.neighbour_list) against the cell walk, one lane per particle and per wall: the same bits (no
+// periodic axis). With teams the lanes split a cell's candidates and a row's slots differently, so the partial sums
+// differ by round-off.
 TEST(DamBreak, NeighbourListGivesTheSameState) {
   Numerics with, without;
   with.lanes = without.lanes = 1;
+  with.wall_lanes = without.wall_lanes = 1;
   with.neighbour_list = true;
   without.neighbour_list = false;
   expect_same_surge(with, without, [](auto& a, auto&) {
