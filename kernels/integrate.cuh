@@ -9,6 +9,7 @@
 
 #include "gransph/neighbours/cell_grid.hpp"
 #include "gransph/solver/particles.hpp"
+#include "gransph/solver/step_record.hpp"
 
 namespace gransph::kernels {
 
@@ -30,9 +31,11 @@ struct Predictor {
   Vec<D, real>* vel0;
   real* rho0;
   CellGrid<D, real> grid;
-  real half_dt;
+  StageDt step;  ///< dt/2
   bool evolve_wall_density;
   GRANSPH_HD void operator()(index_t a) const {
+    if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
+    const real half_dt = step.value();
     pos0[a] = p.pos[a];
     vel0[a] = p.vel[a];
     rho0[a] = p.rho[a];
@@ -53,9 +56,11 @@ struct Corrector {
   const Vec<D, real>* vel0;
   const real* rho0;
   CellGrid<D, real> grid;
-  real dt;
+  StageDt step;  ///< dt
   bool evolve_wall_density;
   GRANSPH_HD void operator()(index_t a) const {
+    if (step.skip()) return;
+    const real dt = step.value();
     if (p.type[a] == static_cast<std::uint8_t>(ParticleType::wall)) {
       if (evolve_wall_density) p.rho[a] = compensated_add(rho0[a], dt * p.drho[a], p.rho_carry[a]);
       return;

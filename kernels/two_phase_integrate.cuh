@@ -23,9 +23,11 @@ struct GranularStage {
   real* solid0;
   CellGrid<D, real> grid;
   GranularModel<D> m;
-  real dt;      ///< this stage's step (dt/2 for the predictor, dt for the corrector)
-  int stage;    ///< 0 predictor (also saves the start state), 1 corrector
+  StageDt step;  ///< this stage's step (dt/2 for the predictor, dt for the corrector)
+  int stage;     ///< 0 predictor (also saves the start state), 1 corrector
   GRANSPH_HD void operator()(index_t a) const {
+    if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
+    const real dt = step.value();
     if (stage == 0) {
       pos0[a] = p.pos[a];
       vel0[a] = p.vel[a];

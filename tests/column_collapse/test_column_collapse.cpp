@@ -69,6 +69,20 @@ bool same_bits(const V& u, const V& v) {
   return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
 }
 
+/// The state fields of a snapshot in the order of the particle ids.
+template <class H>
+H by_id(const H& h) {
+  H r = h;
+  for (std::size_t i = 0; i < h.id.size(); ++i) {
+    const std::size_t k = h.id[i];
+    r.pos[k] = h.pos[i];
+    r.vel[k] = h.vel[i];
+    r.vel_s[k] = h.vel_s[i];
+    r.solid_volume[k] = h.solid_volume[i];
+  }
+  return r;
+}
+
 /// Two runs that must be the same to the bit (an option that only repacks or reorders the work): every field of the
 /// state and the time step, compared bit for bit, of a column that is moving (not a state at rest).
 void expect_same_state(Solver& a, Solver& b, const char* what) {
@@ -183,6 +197,58 @@ TEST(ColumnCollapse, NeighbourListGivesTheSameState) {
     EXPECT_GT(a.neighbour_builds(), 1u);
     expect_same_state(a, b, implicit ? "implicit" : "explicit");
   }
+}
+
+// The time step chosen on the device (Numerics::dt_on_device) against the host's: the loose column through 300
+// adaptive steps (and a fixed dt, whose check steps alternate with host-side steps) gives the same bits and the same
+// dt; a dt below dt_min stops both ways with the same message and the state of the step's start.
+TEST(ColumnCollapse, DtOnDeviceGivesTheSameState) {
+  for (double fixed : {0.0, 2e-5}) {
+    auto c = ColumnCollapseConfig::paper("loose");
+    c.dp = 6e-3;
+    auto built = build_column_collapse(c);
+    Numerics with, without;
+    with.dt_on_device = true;
+    without.dt_on_device = false;
+    with.fixed_dt = without.fixed_dt = fixed;
+    Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
+    Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
+    for (int k = 0; k < 300; ++k) {
+      a.step();
+      b.step();
+      ASSERT_EQ(a.dt(), b.dt()) << "step " << k;
+      ASSERT_EQ(a.dt_adaptive(), b.dt_adaptive()) << "step " << k;
+      ASSERT_EQ(a.dt_limit(), b.dt_limit()) << "step " << k;
+    }
+    EXPECT_EQ(a.time(), b.time());
+    expect_same_state(a, b, fixed > 0 ? "fixed dt" : "adaptive dt");
+  }
+  std::string messages[2];
+  for (bool on_device : {false, true}) {
+    auto c = ColumnCollapseConfig::paper("loose");
+    c.dp = 6e-3;
+    auto built = build_column_collapse(c);
+    Numerics num;
+    num.dt_on_device = on_device;
+    num.dt_min = 1.0;  // far above the column's dt
+    Solver t(built.scene.particles, built.scene.domain, built.scene.model, num);
+    const auto before = t.snapshot();
+    try {
+      t.step();
+      ADD_FAILURE() << "no NumericalError for dt below dt_min";
+    } catch (const NumericalError& e) {
+      messages[on_device] = e.what();
+    }
+    EXPECT_NE(messages[on_device].find("time step collapsed"), std::string::npos) << messages[on_device];
+    EXPECT_EQ(t.steps(), 0u);
+    const auto after = by_id(t.snapshot());  // re-sorted by the step's neighbour build: compare in id order
+    const auto start = by_id(before);
+    EXPECT_TRUE(same_bits(after.pos, start.pos));
+    EXPECT_TRUE(same_bits(after.vel, start.vel));
+    EXPECT_TRUE(same_bits(after.vel_s, start.vel_s));
+    EXPECT_TRUE(same_bits(after.solid_volume, start.solid_volume));
+  }
+  EXPECT_EQ(messages[0], messages[1]);
 }
 
 // The 3D slab (periodic across the width) starts uniform across it, so it must do what the 2D column does: the

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -169,6 +170,42 @@ TEST(Conservation, WatchdogStopsSupersonicParticle) {
   ok.particles.vel[7][0] = real(0.5 * ok.model.eos.c0);
   FluidSolver<FluidFeatures<2>> fine(ok.particles, ok.domain, ok.model, Numerics{});
   EXPECT_NO_THROW(fine.step());
+}
+
+// A time step that collapses below numerics.dt_min stops the run at the step's start, whether the dt is chosen on the
+// host or on the device (Numerics::dt_on_device: the stages then skip and the host reports it at the end of the
+// step): the same message, naming the active limit, and the state, the time and the step count unchanged.
+TEST(Conservation, TimeStepCollapseStopsTheRunAtTheStepsStart) {
+  std::string messages[2];
+  for (bool on_device : {false, true}) {
+    auto s = periodic_box<2>(20, 17);
+    Numerics num;
+    num.dt_on_device = on_device;
+    num.dt_min = 1.0;  // far above any acoustic dt of this box
+    FluidSolver<FluidFeatures<2>> solver(s.particles, s.domain, s.model, num);
+    const auto before = solver.snapshot();
+    try {
+      solver.step();
+      FAIL() << "no NumericalError for dt below dt_min";
+    } catch (const NumericalError& e) {
+      messages[on_device] = e.what();
+    }
+    EXPECT_NE(messages[on_device].find("time step collapsed"), std::string::npos) << messages[on_device];
+    EXPECT_NE(messages[on_device].find("active limit: acoustic CFL"), std::string::npos) << messages[on_device];
+    EXPECT_EQ(solver.steps(), 0u);
+    EXPECT_EQ(solver.time(), 0.0);
+    const auto after = solver.snapshot();  // re-sorted by the step's neighbour build: compare particle by id
+    ASSERT_EQ(after.pos.size(), before.pos.size());
+    std::vector<std::size_t> at(before.id.size());
+    for (std::size_t i = 0; i < before.id.size(); ++i) at[before.id[i]] = i;
+    for (std::size_t j = 0; j < after.id.size(); ++j) {
+      const std::size_t i = at[after.id[j]];
+      ASSERT_EQ(std::memcmp(&after.pos[j], &before.pos[i], sizeof(before.pos[i])), 0) << "particle " << after.id[j];
+      ASSERT_EQ(std::memcmp(&after.vel[j], &before.vel[i], sizeof(before.vel[i])), 0) << "particle " << after.id[j];
+      ASSERT_EQ(std::memcmp(&after.rho[j], &before.rho[i], sizeof(before.rho[i])), 0) << "particle " << after.id[j];
+    }
+  }
+  EXPECT_EQ(messages[0], messages[1]);
 }
 
 // The driver checks the initial state before its first frame: a non-finite particle is reported, not written.

@@ -102,3 +102,18 @@ TEST(DamBreak, NeighbourListGivesTheSameState) {
     EXPECT_GT(a.neighbour_list_capacity(), index_t(20));
   });
 }
+
+// The time step chosen on the device (Numerics::dt_on_device, one host round trip per step) against the host's: the
+// same arithmetic in double, so the same dt at every step and the same bits, with both wall models.
+TEST(DamBreak, DtOnDeviceGivesTheSameState) {
+  Numerics with, without;
+  with.dt_on_device = true;
+  without.dt_on_device = false;
+  expect_same_surge(with, without, [](auto& a, auto& b) {
+    EXPECT_EQ(a.steps(), b.steps());
+    EXPECT_EQ(a.time(), b.time());
+    EXPECT_EQ(a.dt(), b.dt());
+    EXPECT_EQ(a.dt_adaptive(), b.dt_adaptive());
+    EXPECT_EQ(a.dt_limit(), b.dt_limit());
+  });
+}

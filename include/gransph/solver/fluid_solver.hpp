@@ -22,20 +22,9 @@
 #include "gransph/solver/particles.hpp"
 #include "gransph/solver/domain.hpp"
 #include "gransph/solver/neighbour_maintenance.hpp"
+#include "gransph/solver/step_record.hpp"
 
 namespace gransph {
-
-/// Which limit set the time step (reported in the log).
-enum class DtLimit { acoustic, force, viscous, fixed };
-inline const char* to_string(DtLimit l) {
-  switch (l) {
-    case DtLimit::acoustic: return "acoustic CFL";
-    case DtLimit::force: return "force";
-    case DtLimit::viscous: return "viscous";
-    case DtLimit::fixed: return "fixed";
-  }
-  return "?";
-}
 
 /// Time-step control and neighbour-search numerics.
 struct Numerics {
@@ -63,6 +52,13 @@ struct Numerics {
   /// With a fixed dt, steps between evaluations of the adaptive limit (only reported then: one reduction and one
   /// host round trip saved on the others).
   int fixed_dt_check_interval = 16;
+  /// The dt reduction and its choice stay on the device; the host reads the dt back with the end-of-step
+  /// reduction, in one copy (step_record.hpp: one host round trip per step instead of two; the same dt to the bit).
+  /// The implicit viscosity solves need the dt on the host first and read it back before them.
+  bool dt_on_device = true;
+
+  /// The time-step rule as plain numbers (for the device).
+  DtRule dt_rule() const { return DtRule{cfl_acoustic, cfl_force, cfl_viscous, fixed_dt, dt_min}; }
 
   /// True when step `step` (0-based) can skip the adaptive-limit reduction: fixed dt, not a check step, and an
   /// estimate exists (after a restart the first step computes one).
@@ -83,29 +79,14 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The time step from the acoustic (c), force (a) and viscous (nu) limits, or the fixed dt; shared by the solvers.
-struct TimeStepChoice {
-  double dt, dt_adaptive;
-  DtLimit limit;
-};
-/// Throws NumericalError (naming the step, the time, the active limit and `context`) when the adaptive dt falls
-/// below numerics.dt_min or is not finite.
+/// The time step chosen on the host from the reduced maxima (time_step_limits); throws NumericalError (naming the
+/// step, the time, the active limit and `context`) when the adaptive dt falls below numerics.dt_min or is not
+/// finite.
 inline TimeStepChoice choose_time_step(const Numerics& n, double h, double c, double vmax, double amax, double numax,
                                        std::uint64_t step, double time, const std::string& context) {
-  const double inf = std::numeric_limits<double>::infinity();
-  TimeStepChoice r{0, c + vmax > 0 ? n.cfl_acoustic * h / (c + vmax) : inf, DtLimit::acoustic};
-  const double dt_f = amax > 0 ? n.cfl_force * std::sqrt(h / amax) : inf;
-  const double dt_v = numax > 0 ? n.cfl_viscous * h * h / numax : inf;
-  if (dt_f < r.dt_adaptive) r = TimeStepChoice{0, dt_f, DtLimit::force};
-  if (dt_v < r.dt_adaptive) r = TimeStepChoice{0, dt_v, DtLimit::viscous};
-  if (n.fixed_dt > 0) return TimeStepChoice{n.fixed_dt, r.dt_adaptive, DtLimit::fixed};
-  r.dt = r.dt_adaptive;
-  if (!(r.dt >= n.dt_min) || !std::isfinite(r.dt)) {
-    std::ostringstream s;
-    s << "time step collapsed to " << r.dt << " s (< dt_min " << n.dt_min << " s) at step " << step << ", t = " << time
-      << " s; active limit: " << to_string(r.limit) << " (" << context << ")";
-    throw NumericalError(s.str());
-  }
+  const DtRule rule = n.dt_rule();
+  const TimeStepChoice r = time_step_limits(rule, h, c, vmax, amax, numax);
+  if (time_step_collapsed(rule, r)) throw NumericalError(time_step_collapse_message(rule, r, step, time, context));
   return r;
 }
 
@@ -207,18 +188,16 @@ class FluidSolver {
       profile::Scope prof("stage:integrate");
       parallel_for("predictor", n_,
                    kernels::Predictor<D>{v, store_.pos0.data(), store_.vel0.data(), store_.rho0.data(), grid_,
-                                         real(0.5 * dt_), dyn});
+                                         stage_dt(0.5), dyn});
     }
     compute_rates();
     {
       profile::Scope prof("stage:integrate");
       parallel_for("corrector", n_,
                    kernels::Corrector<D>{v, store_.pos0.data(), store_.vel0.data(), store_.rho0.data(), grid_,
-                                         real(dt_), dyn});
+                                         stage_dt(1.0), dyn});
     }
-    time_ += dt_;
-    ++steps_;
-    end_of_step();
+    end_of_step();  // advances time and the step count
   }
 
   double time() const { return time_; }
@@ -438,13 +417,24 @@ class FluidSolver {
                        kernels::FluidRates<D>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_,
                                               pair_.data(), nb_.list()});
   }
+  /// The dt of this step: on the host (fixed dt between check steps, or Numerics::dt_on_device off), or left on the
+  /// device in the step record (the stages read it there; end_of_step() reads it back).
   void choose_dt() {
+    dt_on_device_ = false;
     if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps
       dt_ = num_.fixed_dt;
       limit_ = DtLimit::fixed;
       return;
     }
     profile::Scope prof("stage:dt");
+    if (num_.dt_on_device) {
+      transform_reduce_index_into(n_, DtMaxima{store_.view()}, Maxima<2>::filled(0), MaxOf<2>(), record_.dt_maxima());
+      parallel_for("choose_dt", 1,
+                   ChooseStepOnDevice<2>{record_.data(), num_.dt_rule(), double(model_.h), double(model_.eos.c0),
+                                         double(model_.nu)});
+      dt_on_device_ = true;
+      return;
+    }
     const auto m = transform_reduce_index(n_, DtMaxima{store_.view()}, Maxima<2>::filled(0), MaxOf<2>());
     const double vmax = std::sqrt(m.v[0]);
     const double amax = std::sqrt(m.v[1]);
@@ -459,10 +449,34 @@ class FluidSolver {
     return transform_reduce_index(n_, EndOfStep{store_.view(), domain_, nb_.reference_data()},
                                   Maxima<4>::filled(0), MaxOf<4>());
   }
-  /// The watchdog and the neighbour skin check, in one reduction.
+  /// A stage's dt: `fraction` of the step's dt, from the host or the step record.
+  StageDt stage_dt(double fraction) {
+    return dt_on_device_ ? record_.stage_dt(fraction) : StageDt{real(fraction * dt_)};
+  }
+  /// The watchdog and the neighbour skin check, in one reduction; with the dt chosen on the device, its read-back
+  /// comes in the same copy (the step's one host round trip). Advances the time and the step count.
   void end_of_step() {
     profile::Scope prof("stage:watchdog");
-    const auto m = end_of_step_maxima();
+    Maxima<4> m;
+    if (dt_on_device_) {
+      transform_reduce_index_into(n_, EndOfStep{store_.view(), domain_, nb_.reference_data()}, Maxima<4>::filled(0),
+                                  MaxOf<4>(), record_.end());
+      const StepRecord<2> r = record_.read();
+      const TimeStepChoice ch{r.dt, r.dt_adaptive, static_cast<DtLimit>(r.limit)};
+      if (r.collapsed) {  // the stages did nothing: the state is the step's start
+        std::ostringstream ctx;
+        ctx << "|u|max " << r.vmax << " m/s, |a|max " << r.amax << " m/s^2";
+        throw NumericalError(time_step_collapse_message(num_.dt_rule(), ch, steps_, time_, ctx.str()));
+      }
+      dt_ = ch.dt;
+      dt_adaptive_ = ch.dt_adaptive;
+      limit_ = ch.limit;
+      m = r.end;
+    } else {
+      m = end_of_step_maxima();
+    }
+    time_ += dt_;
+    ++steps_;
     watch(m);
     nb_.update(m.v[1], m.v[2], dt_);
   }
@@ -499,6 +513,8 @@ class FluidSolver {
   double time_ = 0, dt_ = 0, dt_adaptive_ = 0;
   std::uint64_t steps_ = 0;
   DtLimit limit_ = DtLimit::acoustic;
+  StepRecordBuffer<2> record_;  // the step's dt and end-of-step reduction, on the device (Numerics::dt_on_device)
+  bool dt_on_device_ = false;   // this step's dt is in record_, not yet in dt_
 };
 
 }  // namespace gransph

@@ -114,14 +114,12 @@ class GranularSolver {
     if (nb_.due()) rebuild_neighbours();
     evaluate();
     choose_dt();
-    stage(real(0.5 * dt_), 0);
+    stage(0.5, 0);
     evaluate();
-    stage(real(dt_), 1);
+    stage(1.0, 1);
     if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
     if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_));
-    time_ += dt_;
-    ++steps_;
-    end_of_step();
+    end_of_step();  // advances time and the step count
   }
 
   double time() const { return time_; }
@@ -583,31 +581,42 @@ class GranularSolver {
   };
 
  private:
-  void stage(real dt, int which) {
+  /// A stage over `fraction` of the step's dt (0.5: the predictor, 1: the corrector).
+  void stage(double fraction, int which) {
     profile::Scope prof("stage:integrate");
+    const StageDt dt = dt_on_device_ ? record_.stage_dt(fraction) : StageDt{real(fraction * dt_)};
     parallel_for(which == 0 ? "granular_predictor" : "granular_corrector", n_,
                  kernels::GranularStage<D, kTwoPhase>{store_.view(), view(), store_.pos0.data(), store_.vel0.data(),
                                                       store_.vel_s0.data(), store_.rho0.data(),
                                                       store_.solid_volume0.data(), grid_, m_, dt, which});
   }
+  /// The dt of this step: on the host (fixed dt between check steps, Numerics::dt_on_device off, or an implicit
+  /// viscosity, whose solves need it on the host before the end of the step), or left on the device in the step
+  /// record (the stages read it there; end_of_step() reads it back).
   void choose_dt() {
+    dt_on_device_ = false;
     if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps
       dt_ = num_.fixed_dt;
       limit_ = DtLimit::fixed;
       return;
     }
     profile::Scope prof("stage:dt");
-    const auto m =
-        transform_reduce_index(n_, DtMaxima{store_.view(), view(), m_.rho_s, m_.implicit_fluid_viscosity}, Maxima<4>::filled(0), MaxOf<4>());
+    const DtMaxima maxima{store_.view(), view(), m_.rho_s, m_.implicit_fluid_viscosity};
+    if (num_.dt_on_device && !(kTwoPhase && (m_.implicit_viscosity || m_.implicit_fluid_viscosity))) {
+      transform_reduce_index_into(n_, maxima, Maxima<4>::filled(0), MaxOf<4>(), record_.dt_maxima());
+      parallel_for("choose_dt", 1,
+                   ChooseStepOnDevice<4>{record_.data(), num_.dt_rule(), double(m_.h),
+                                         kTwoPhase ? double(m_.eos.c0) : 0.0, 0.0});
+      dt_on_device_ = true;
+      return;
+    }
+    const auto m = transform_reduce_index(n_, maxima, Maxima<4>::filled(0), MaxOf<4>());
     const double vmax = std::sqrt(m.v[0]);
     const double amax = std::sqrt(m.v[1]);
     const double numax = m.v[2];
     const double cs = std::sqrt(m.v[3]);
     const double c = std::max(kTwoPhase ? double(m_.eos.c0) : 0.0, cs);
-    std::ostringstream ctx;
-    ctx << "|u|max " << vmax << " m/s, |a|max " << amax << " m/s^2, nu max " << numax << " m^2/s, solid wave speed "
-        << cs << " m/s";
-    const auto ch = choose_time_step(num_, m_.h, c, vmax, amax, numax, steps_, time_, ctx.str());
+    const auto ch = choose_time_step(num_, m_.h, c, vmax, amax, numax, steps_, time_, dt_context(vmax, amax, numax, cs));
     dt_ = ch.dt;
     dt_adaptive_ = ch.dt_adaptive;
     limit_ = ch.limit;
@@ -616,12 +625,37 @@ class GranularSolver {
     return transform_reduce_index(n_, EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
                                   Maxima<4>::filled(0), MaxOf<4>());
   }
-  /// The watchdog and the neighbour skin check, in one reduction.
+  /// The watchdog and the neighbour skin check, in one reduction; with the dt chosen on the device, its read-back
+  /// comes in the same copy (the step's one host round trip). Advances the time and the step count.
   void end_of_step() {
     profile::Scope prof("stage:watchdog");
-    const auto m = end_of_step_maxima();
+    Maxima<4> m;
+    if (dt_on_device_) {
+      transform_reduce_index_into(n_, EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
+                                  Maxima<4>::filled(0), MaxOf<4>(), record_.end());
+      const StepRecord<4> r = record_.read();
+      const TimeStepChoice ch{r.dt, r.dt_adaptive, static_cast<DtLimit>(r.limit)};
+      if (r.collapsed) {  // the stages did nothing: the state is the step's start
+        throw NumericalError(time_step_collapse_message(num_.dt_rule(), ch, steps_, time_,
+                                                        dt_context(r.vmax, r.amax, r.numax, r.c_solid)));
+      }
+      dt_ = ch.dt;
+      dt_adaptive_ = ch.dt_adaptive;
+      limit_ = ch.limit;
+      m = r.end;
+    } else {
+      m = end_of_step_maxima();
+    }
+    time_ += dt_;
+    ++steps_;
     watch(m);
     nb_.update(m.v[1], m.v[2], dt_);
+  }
+  static std::string dt_context(double vmax, double amax, double numax, double cs) {
+    std::ostringstream ctx;
+    ctx << "|u|max " << vmax << " m/s, |a|max " << amax << " m/s^2, nu max " << numax << " m^2/s, solid wave speed "
+        << cs << " m/s";
+    return ctx.str();
   }
   /// Throws NumericalError (naming the first bad or the fastest particle) when the reduced state is bad.
   void watch(const Maxima<4>& m) {
@@ -708,6 +742,8 @@ class GranularSolver {
   double time_ = 0, dt_ = 0, dt_adaptive_ = 0;
   std::uint64_t steps_ = 0;
   DtLimit limit_ = DtLimit::acoustic;
+  StepRecordBuffer<4> record_;  // the step's dt and end-of-step reduction, on the device (Numerics::dt_on_device)
+  bool dt_on_device_ = false;   // this step's dt is in record_, not yet in dt_
 };
 
 }  // namespace gransph

@@ -1,0 +1,161 @@
+/// @file step_record.hpp
+/// @brief The time step chosen where the state lives: the adaptive limits as a pure function shared by the host
+/// and the device, the one-thread kernel that applies them to a reduction left in device memory, and what the
+/// integration stages read their dt from.
+///
+/// With Numerics::dt_on_device a step makes one host round trip instead of two: the dt reduction and its choice
+/// stay on the device (the stages read the dt there), and the host reads the chosen dt back together with the
+/// end-of-step reduction (watchdog and skin check) in one copy. The arithmetic is the host's, in double, so both ways
+/// give the same dt to the bit. A dt that collapses stops the stages (the state stays that of the step's start) and
+/// is reported at the end of the step with the message the host path gives.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "gransph/core/backend.hpp"
+#include "gransph/core/buffer.hpp"
+#include "gransph/core/config.hpp"
+#include "gransph/core/maxima.hpp"
+
+namespace gransph {
+
+/// Which limit set the time step (reported in the log).
+enum class DtLimit { acoustic, force, viscous, fixed };
+inline const char* to_string(DtLimit l) {
+  switch (l) {
+    case DtLimit::acoustic: return "acoustic CFL";
+    case DtLimit::force: return "force";
+    case DtLimit::viscous: return "viscous";
+    case DtLimit::fixed: return "fixed";
+  }
+  return "?";
+}
+
+/// The time-step rule of Numerics, as plain numbers a kernel can take.
+struct DtRule {
+  double cfl_acoustic, cfl_force, cfl_viscous;  ///< C of h/(c+|u|), sqrt(h/|a|), h^2/nu
+  double fixed_dt;                              ///< > 0: the step taken (the limits are still computed)
+  double dt_min;                                ///< an adaptive dt below this (or not finite) stops the run
+};
+
+/// The time step from the acoustic (c), force (a) and viscous (nu) limits, or the fixed dt; shared by the solvers.
+struct TimeStepChoice {
+  double dt, dt_adaptive;
+  DtLimit limit;
+};
+
+/// The limits of `rule` for the sound speed c, the largest speed, acceleration and viscosity; a pure function of
+/// its arguments, the same on the host and the device.
+GRANSPH_HD inline TimeStepChoice time_step_limits(const DtRule& rule, double h, double c, double vmax, double amax,
+                                                  double numax) {
+  const double inf = std::numeric_limits<double>::infinity();  // constexpr: usable in device code
+  TimeStepChoice r{0, c + vmax > 0 ? rule.cfl_acoustic * h / (c + vmax) : inf, DtLimit::acoustic};
+  const double dt_f = amax > 0 ? rule.cfl_force * sqrt(h / amax) : inf;
+  const double dt_v = numax > 0 ? rule.cfl_viscous * h * h / numax : inf;
+  if (dt_f < r.dt_adaptive) r = TimeStepChoice{0, dt_f, DtLimit::force};
+  if (dt_v < r.dt_adaptive) r = TimeStepChoice{0, dt_v, DtLimit::viscous};
+  if (rule.fixed_dt > 0) return TimeStepChoice{rule.fixed_dt, r.dt_adaptive, DtLimit::fixed};
+  r.dt = r.dt_adaptive;
+  return r;
+}
+
+/// True when an adaptive choice must stop the run: below dt_min or not finite (x - x is 0 only for finite x).
+GRANSPH_HD inline bool time_step_collapsed(const DtRule& rule, const TimeStepChoice& c) {
+  return c.limit != DtLimit::fixed && (!(c.dt >= rule.dt_min) || !(c.dt - c.dt == 0));
+}
+
+/// The message of a collapsed time step (the solver throws it as a NumericalError).
+inline std::string time_step_collapse_message(const DtRule& rule, const TimeStepChoice& c, std::uint64_t step,
+                                              double time, const std::string& context) {
+  std::ostringstream s;
+  s << "time step collapsed to " << c.dt << " s (< dt_min " << rule.dt_min << " s) at step " << step << ", t = "
+    << time << " s; active limit: " << to_string(c.limit) << " (" << context << ")";
+  return s.str();
+}
+
+/// What one step leaves in device memory for the host to read in one copy at its end: the reduction the dt is
+/// chosen from (K maxima: |u|^2, |a|^2 and, granular, the viscosity and the solid wave speed^2), the choice, and
+/// the end-of-step reduction (watchdog and skin check).
+template <int K>
+struct StepRecord {
+  Maxima<K> dt_maxima;
+  Maxima<4> end;
+  double dt, dt_adaptive;
+  double vmax, amax, numax, c_solid;  ///< what the choice saw, for the messages
+  int limit;                          ///< DtLimit
+  int collapsed;                      ///< 1: the dt collapsed; the stages did nothing
+};
+
+/// One thread: the dt of `rule` from the reduction in rec->dt_maxima. K = 2 (fluid): sound speed c0 and the
+/// viscosity nu given; K = 4 (granular): c = max(c0, solid wave speed) and nu the reduced maximum.
+template <int K>
+struct ChooseStepOnDevice {
+  StepRecord<K>* rec;
+  DtRule rule;
+  double h, c0, nu;
+  GRANSPH_HD void operator()(index_t) const {
+    const Maxima<K>& m = rec->dt_maxima;
+    const double vmax = sqrt(m.v[0]);
+    const double amax = sqrt(m.v[1]);
+    double numax = nu, cs = 0, c = c0;
+    if constexpr (K >= 4) {
+      numax = m.v[2];
+      cs = sqrt(m.v[3]);
+      c = c0 < cs ? cs : c0;  // std::max(c0, cs), as the host path
+    }
+    const TimeStepChoice ch = time_step_limits(rule, h, c, vmax, amax, numax);
+    rec->dt = ch.dt;
+    rec->dt_adaptive = ch.dt_adaptive;
+    rec->limit = static_cast<int>(ch.limit);
+    rec->collapsed = time_step_collapsed(rule, ch) ? 1 : 0;
+    rec->vmax = vmax;
+    rec->amax = amax;
+    rec->numax = numax;
+    rec->c_solid = cs;
+  }
+};
+
+/// A stage's time step: `host` (a dt chosen on the host), or `fraction` of the dt in the step record when the
+/// device chose it (fraction 0.5 in the predictor); `skip()` when that choice collapsed.
+struct StageDt {
+  real host = 0;
+  const double* device_dt = nullptr;  ///< &StepRecord::dt, or null
+  const int* collapsed = nullptr;     ///< &StepRecord::collapsed, or null
+  double fraction = 1;
+  GRANSPH_HD bool skip() const { return collapsed && *collapsed; }
+  GRANSPH_HD real value() const { return device_dt ? real(fraction * *device_dt) : host; }
+};
+
+/// The step record in device memory (one per solver) and the device addresses of its fields, for the reductions
+/// and kernels that fill and read it without a host round trip.
+template <int K>
+class StepRecordBuffer {
+ public:
+  StepRecordBuffer() : buf_(1) {}
+  Maxima<K>* dt_maxima() { return field<Maxima<K>>(offsetof(StepRecord<K>, dt_maxima)); }
+  Maxima<4>* end() { return field<Maxima<4>>(offsetof(StepRecord<K>, end)); }
+  const double* dt() { return field<double>(offsetof(StepRecord<K>, dt)); }
+  const int* collapsed() { return field<int>(offsetof(StepRecord<K>, collapsed)); }
+  StepRecord<K>* data() { return buf_.data(); }
+  /// The stage dt read from the record: `fraction` of the chosen dt.
+  StageDt stage_dt(double fraction) { return StageDt{real(0), dt(), collapsed(), fraction}; }
+  /// The whole record on the host (on the GPU it waits for the work queued before it: the step's one round trip).
+  StepRecord<K> read() const {
+    StepRecord<K> r;
+    buf_.copy_out(&r, 0, 1);
+    return r;
+  }
+
+ private:
+  template <class T>
+  T* field(std::size_t offset) {
+    return reinterpret_cast<T*>(reinterpret_cast<char*>(buf_.data()) + offset);
+  }
+  DeviceBuffer<StepRecord<K>> buf_;
+};
+
+}  // namespace gransph
