@@ -264,6 +264,88 @@ TEST(NeighbourSearch, ListSkin3DOpenHalfCellsRows) {  // the 3D default (two cel
 }
 TEST(NeighbourSearch, ListWithoutSkin2DPeriodicX) { check_against_brute_force(make_case<2>(45, 1u, 800), 0, 0, true); }
 
+/// Lists built by a team of `lanes` (neighbour_list.hpp): a loop of the same team size gives every lane the
+/// particles it visits in the team's cell walk, in the same order (so the team's sums are the cell walk's bits), and
+/// a one-lane loop over the same list finds the same pairs (in another order), with no sentinel passed to it.
+/// On the CPU backend a team is one lane, and this checks the one-lane build.
+template <int D>
+void check_team_list(const Case<D>& c, double skin, int lanes) {
+  const index_t n = static_cast<index_t>(c.pos.size());
+  const auto grid = make_cell_grid<D, real>(c.lo, c.hi, c.periodic, real(c.support * (1 + skin)), c.reach, c.rows);
+  std::vector<std::uint8_t> type(n, 0);
+  std::vector<index_t> id(n);
+  for (index_t i = 0; i < n; ++i) id[i] = i;
+  DeviceBuffer<Vec<D, real>> dpos;
+  dpos.upload(c.pos);
+  DeviceBuffer<std::uint8_t> dtype;
+  dtype.upload(type);
+  DeviceBuffer<index_t> did;
+  did.upload(id);
+  NeighbourSearch<D> ns;
+  ns.configure(grid);
+  ns.build(dpos.data(), dtype.data(), did.data(), n);
+  DeviceBuffer<Vec<D, real>> spos(n);
+  gather(ns.permutation(), dpos.data(), spos.data(), n);
+  NeighbourList<D> nl;
+  nl.build(grid, ns.cell_start(), ns.cell_end(), spos.data(), n, real(c.support * (1 + skin)), lanes);
+  const int L = kBackendIsCuda ? lanes : 1;
+  const index_t max_nb = n;
+  const std::size_t rows = static_cast<std::size_t>(n) * static_cast<std::size_t>(L);
+  DeviceBuffer<index_t> walk(rows * max_nb), listed(rows * max_nb), walk_count(rows), list_count(rows);
+  index_t* W = walk.data();
+  index_t* V = listed.data();
+  index_t* WC = walk_count.data();
+  index_t* VC = list_count.data();
+  const Vec<D, real>* P = spos.data();
+  const index_t* cs = ns.cell_start();
+  const index_t* ce = ns.cell_end();
+  const NeighbourListView view = nl.view();
+  const real s2 = c.support * c.support;
+  parallel_for_lanes("test_team_walk", n, lanes, [=] GRANSPH_HD(index_t a, const Lanes& T) {
+    const std::size_t r = static_cast<std::size_t>(a) * static_cast<std::size_t>(T.size) + T.lane;
+    index_t k = 0, m = 0;
+    for_each_neighbour(grid, cs, ce, P, P[a], s2, T, [&](index_t b, const Vec<D, real>&, real) { W[r * max_nb + k++] = b; });
+    for_each_neighbour_of(grid, cs, ce, view, P, a, s2, T, [&](index_t b, const Vec<D, real>&, real) { V[r * max_nb + m++] = b; });
+    WC[r] = k;
+    VC[r] = m;
+  });
+  const auto w = walk.download(), v = listed.download(), wc = walk_count.download(), vc = list_count.download();
+  for (std::size_t r = 0; r < rows; ++r) {
+    ASSERT_EQ(vc[r], wc[r]) << "particle " << r / L << " lane " << r % L;
+    for (index_t k = 0; k < wc[r]; ++k) ASSERT_EQ(v[r * max_nb + k], w[r * max_nb + k]) << "particle " << r / L << " lane " << r % L;
+  }
+  // One lane over the team's list: the same pairs as the one-lane cell walk.
+  DeviceBuffer<index_t> one(static_cast<std::size_t>(n) * max_nb), one_count(n), cells(static_cast<std::size_t>(n) * max_nb),
+      cells_count(n);
+  index_t* O = one.data();
+  index_t* OC = one_count.data();
+  index_t* X = cells.data();
+  index_t* XC = cells_count.data();
+  parallel_for("test_one_lane", n, [=] GRANSPH_HD(index_t a) {
+    index_t k = 0, m = 0;
+    for_each_neighbour_of(grid, cs, ce, view, P, a, s2, Lanes{}, [&](index_t b, const Vec<D, real>&, real) { O[a * max_nb + k++] = b; });
+    for_each_neighbour(grid, cs, ce, P, P[a], s2, [&](index_t b, const Vec<D, real>&, real) { X[a * max_nb + m++] = b; });
+    OC[a] = k;
+    XC[a] = m;
+  });
+  auto o = one.download(), x = cells.download();
+  const auto oc = one_count.download(), xc = cells_count.download();
+  for (index_t a = 0; a < n; ++a) {
+    ASSERT_EQ(oc[a], xc[a]) << "particle " << a;
+    std::sort(o.begin() + a * max_nb, o.begin() + a * max_nb + oc[a]);
+    std::sort(x.begin() + a * max_nb, x.begin() + a * max_nb + xc[a]);
+    for (index_t k = 0; k < oc[a]; ++k) ASSERT_EQ(o[a * max_nb + k], x[a * max_nb + k]) << "particle " << a;
+  }
+}
+TEST(NeighbourSearch, ListBuiltByTeams2D) {
+  for (int lanes : {2, 4, 8}) check_team_list(with_rows(make_case<2>(51, 0u, 800)), 0.2, lanes);
+}
+TEST(NeighbourSearch, ListBuiltByTeams3DHalfCellsRowsPeriodicX) {
+  auto c = make_case<3>(52, 1u, 1500, 2);
+  c.rows = true;
+  for (int lanes : {2, 4}) check_team_list(c, 0.1, lanes);
+}
+
 TEST(NeighbourSearch, HalfCellsNeedFivePeriodicCellsAndReachOneOrTwo) {
   Vec<2, real> lo{{0, 0}}, hi{{real(0.24), 1}};  // 4 cells of 0.06 >= 0.05: too few for reach 2
   EXPECT_THROW((make_cell_grid<2, real>(lo, hi, 1u, real(0.1), 2)), std::invalid_argument);
