@@ -43,11 +43,6 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
             "GPU threads per particle in the neighbour loops (1, 2, 4 ... 32: a team shares the loop; 0 = by size: 4 "
             "below 65 536 particles, 2 below 2 097 152, else 1; ignored on the CPU; see docs/performance.md)",
             0, 32);
-  p.add_int("gpu.list_lanes", 0, "-",
-            "GPU threads per particle that build the Verlet lists (1, 2, 4 ... 32; 0 = gpu.lanes, so that the "
-            "passes with that team size read each lane's share in the cell walk's order: the same sums as the cell "
-            "walk; ignored on the CPU)",
-            0, 32);
   p.add_int("gpu.wall_lanes", 8, "-",
             "GPU threads per wall particle in the wall passes over the wall list (1, 2, 4 ... 32; ignored on the CPU)",
             1, 32);
@@ -99,7 +94,6 @@ Numerics numerics_from(const ParamSet& p) {
   n.fixed_dt_check_interval = static_cast<int>(p.integer("time.fixed_dt_check_interval"));
   n.lanes = static_cast<int>(p.integer("gpu.lanes"));
   n.wall_lanes = static_cast<int>(p.integer("gpu.wall_lanes"));
-  n.list_lanes = static_cast<int>(p.integer("gpu.list_lanes"));
   const std::string wl = p.string("gpu.wall_list");
   n.wall_list = wl == "auto" ? -1 : (wl == "on" ? 1 : 0);
   n.pair_records = p.boolean("gpu.pair_records");
@@ -113,7 +107,6 @@ Numerics numerics_from(const ParamSet& p) {
   };
   check_lanes("gpu.lanes", n.lanes, true);
   check_lanes("gpu.wall_lanes", n.wall_lanes, false);
-  check_lanes("gpu.list_lanes", n.list_lanes, true);
   return n;
 }
 

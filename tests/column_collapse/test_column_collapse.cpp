@@ -166,33 +166,28 @@ TEST(ColumnCollapse, PairRecordsGiveTheSameState) {
 
 // Verlet lists (sph.neighbour_list) against the cell walk: the same pairs in the same order (the flume has no
 // periodic axis), so 300 steps with neighbour rebuilds give the same bits; also with the implicit solid viscosity,
-// whose stored couplings are built from the same loop. The lists are built by teams of the mixture passes' size, each
-// lane's share in the cell walk's order, so on the GPU a team of 4 for every pass (walls included) gives the team
-// cell walk's bits too; the implicit passes run one lane, so that case runs one lane everywhere. (With different team
-// sizes, e.g. the default 8 lanes per wall, a pass reads the same pairs in another order: round-off, seen on the H200
-// in session 12.) On the CPU a team is one lane.
+// whose stored couplings are built from the same loop. One lane per particle and per wall, so that the GPU compares
+// the same sums too: a team shares a cell's candidates lane by lane, but a row's slots lane by lane, so with several
+// lanes the partial sums (and their round-off) differ between the two (seen on the H200, session 12, with the default
+// 8 lanes per wall).
 TEST(ColumnCollapse, NeighbourListGivesTheSameState) {
-  struct Run {
-    bool implicit;
-    int lanes;
-  };
-  for (const Run run : {Run{false, 1}, Run{false, 4}, Run{true, 1}}) {
+  for (bool implicit : {false, true}) {
     auto c = ColumnCollapseConfig::paper("loose");
     c.dp = 6e-3;
     auto built = build_column_collapse(c);
-    if (run.implicit) {
+    if (implicit) {
       built.scene.model.implicit_viscosity = true;
       built.scene.model.visc.nu_max = real(10);
     }
     Numerics with, without;
-    with.lanes = without.lanes = run.lanes;
-    with.wall_lanes = without.wall_lanes = run.lanes;
+    with.lanes = without.lanes = 1;
+    with.wall_lanes = without.wall_lanes = 1;
     with.neighbour_list = true;
     without.neighbour_list = false;
-    if (run.implicit) with.cell_skin = without.cell_skin = 0.001;  // rebuilds within the fewer steps
+    if (implicit) with.cell_skin = without.cell_skin = 0.001;  // rebuilds within the fewer steps
     Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
     Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
-    const int steps = run.implicit ? 60 : 300;
+    const int steps = implicit ? 60 : 300;
     for (int k = 0; k < steps; ++k) {
       a.step();
       b.step();
@@ -200,8 +195,7 @@ TEST(ColumnCollapse, NeighbourListGivesTheSameState) {
     EXPECT_GT(a.neighbour_list_capacity(), index_t(20));
     EXPECT_EQ(b.neighbour_list_capacity(), index_t(0));
     EXPECT_GT(a.neighbour_builds(), 1u);
-    const std::string what = std::string(run.implicit ? "implicit" : "explicit") + ", " + std::to_string(run.lanes) + " lanes";
-    expect_same_state(a, b, what.c_str());
+    expect_same_state(a, b, implicit ? "implicit" : "explicit");
   }
 }
 

@@ -32,17 +32,6 @@ struct Lanes {
 #endif
     return x;
   }
-  /// Largest x over the team, returned to every lane (integers: exact). All lanes of the team must call it together.
-  template <class T>
-  GRANSPH_INLINE T max(T x) const {
-#if defined(__CUDA_ARCH__)
-    for (int off = size >> 1; off > 0; off >>= 1) {
-      const T y = __shfl_xor_sync(mask, x, off, size);
-      x = y > x ? y : x;
-    }
-#endif
-    return x;
-  }
 };
 #else
 /// The team of one particle (CPU backend: one lane).
@@ -51,8 +40,6 @@ struct Lanes {
   static constexpr int size = 1;
   template <class T>
   T sum(T x) const { return x; }
-  template <class T>
-  T max(T x) const { return x; }
 };
 #endif
 

@@ -78,16 +78,13 @@ struct CellGrid {
 /// particles that lay within the cell size (support plus skin) of particle a at the last rebuild. Null index: no
 /// list, the loops walk the cells.
 struct NeighbourListView {
-  const index_t* index = nullptr;  ///< slot k of particle a: index[k * stride + a], for k < count[a]
-  const index_t* count = nullptr;  ///< slots of particle a in use
-  index_t capacity = 0;            ///< slots per particle
-  index_t stride = 0;              ///< particles (slot-major: one slot of consecutive particles is contiguous)
+  const index_t* index = nullptr;  ///< index[a * capacity + k] for k < count[a]
+  const index_t* count = nullptr;  ///< entries of row a
+  index_t capacity = 0;            ///< row length
 };
 
 /// Sentinel for an empty cell in the cell start table.
 constexpr index_t kEmptyCell = 0xffffffffu;
-/// Sentinel for an unused slot of a Verlet list (a team's lane that found fewer candidates than another).
-constexpr index_t kNoNeighbour = 0xffffffffu;
 
 namespace detail {
 /// Calls fn(b, r_ab, r2) if candidate b lies within the support: the one distance test of the cell walk and of the
@@ -235,23 +232,19 @@ GRANSPH_INLINE void for_each_neighbour(const CellGrid<D, T>& g, const index_t* c
 }
 
 /// The neighbour loop of particle a (a team's share, as above), over its Verlet list when `list` holds one and over
-/// the cells otherwise. The list was built by a team of the same size (neighbour_list.hpp): lane l's slots
-/// l, l + L, ... hold, in order, the candidates lane l visits in the cell walk, so each lane visits the same
-/// particles in the same order either way (except where a row wraps around a periodic axis) and the team's sums are
-/// the same to the bit; the list only skips the candidates that were beyond the cell size at the rebuild, and the
-/// cell-range lookups. A loop of another team size visits the same pairs in another order.
+/// the cells otherwise. Both visit the same particles in the same order (ascending sorted index, except where a row
+/// wraps around a periodic axis), so one lane gives the same sums to the bit; the list only skips the candidates that
+/// were beyond the cell size at the rebuild, and the cell-range lookups.
 template <int D, class T, class Fn>
 GRANSPH_INLINE void for_each_neighbour_of(const CellGrid<D, T>& g, const index_t* cell_start, const index_t* cell_end,
                                           const NeighbourListView& list, const Vec<D, T>* pos, index_t a, T support2,
                                           const Lanes& lanes, Fn&& fn) {
   const Vec<D, T> xa = pos[a];
   if (list.index) {
+    const index_t* row = list.index + static_cast<std::size_t>(a) * list.capacity;
     const index_t count = list.count[a];
-    const std::size_t stride = list.stride;
-    for (index_t k = static_cast<index_t>(lanes.lane); k < count; k += static_cast<index_t>(lanes.size)) {
-      const index_t b = list.index[k * stride + a];
-      if (b != kNoNeighbour) detail::visit_candidate(g, pos, xa, support2, fn, b);
-    }
+    for (index_t k = static_cast<index_t>(lanes.lane); k < count; k += static_cast<index_t>(lanes.size))
+      detail::visit_candidate(g, pos, xa, support2, fn, row[k]);
     return;
   }
   detail::for_each_neighbour_dispatch(g, cell_start, cell_end, pos, xa, support2, fn, lanes.lane, lanes.size);

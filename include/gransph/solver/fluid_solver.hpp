@@ -45,7 +45,6 @@ struct Numerics {
   int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n)
   int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
   int wall_list = -1;  ///< 1: wall passes over the wall list; 0: over all particles (the reference); -1: auto
-  int list_lanes = 0;  ///< GPU threads per particle that build the Verlet lists; 0: `lanes` (the loops that read them)
   /// The pressure pass (single-phase) or the state pass (two-phase) packs what the neighbour loops read of a
   /// neighbour into one record per particle (kernels/pair_state.cuh; same results; in float 32 B more per particle,
   /// 48 B in two-phase 3D, about twice that in double); false reads the fields one by one. Used on the CPU too.
@@ -170,8 +169,6 @@ class FluidSolver {
     n_ = store_.size();
     const index_t walls = count_walls(particles.type);
     resolve_teams(num_, n_, walls);
-    // the lists are built by teams of the mixture/fluid passes' size, so that those passes read their own shares
-    nb_.set_list_lanes(num_.list_lanes > 0 ? num_.list_lanes : num_.lanes);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
     if (num_.pair_records) pair_.resize(n_);  // written by every pressure update before a neighbour loop reads it

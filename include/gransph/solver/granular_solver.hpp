@@ -72,8 +72,6 @@ class GranularSolver {
     n_ = store_.size();
     const index_t walls = count_walls(p.type);
     resolve_teams(num_, n_, walls);
-    // the lists are built by teams of the mixture/fluid passes' size, so that those passes read their own shares
-    nb_.set_list_lanes(num_.list_lanes > 0 ? num_.list_lanes : num_.lanes);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
     // Derived fields; the fluid and relative-motion ones only in two-phase scenes.

@@ -38,9 +38,6 @@ class NeighbourMaintenance {
     due_ = true;
   }
 
-  /// The team size the lists are built with (that of the loops that read most of them; neighbour_list.hpp).
-  void set_list_lanes(int lanes) { list_lanes_ = lanes > 0 ? lanes : 1; }
-
   /// True when the next step must rebuild first.
   bool due() const { return due_ || every_step_; }
   /// Makes the next step rebuild (after particles were moved from outside the step, e.g. a gate lifted out).
@@ -104,7 +101,7 @@ class NeighbourMaintenance {
   void build_list(index_t n) {
     if (!use_list_) return;
     try {
-      list_.build(ns_.grid(), ns_.cell_start(), ns_.cell_end(), ref_.data(), n, cutoff_, list_lanes_);
+      list_.build(ns_.grid(), ns_.cell_start(), ns_.cell_end(), ref_.data(), n, cutoff_);
     } catch (const std::exception& e) {
 #if defined(GRANSPH_BACKEND_CUDA)
       (void)cudaGetLastError();  // a failed cudaMalloc is not sticky: clear it so later launches do not report it
@@ -120,7 +117,6 @@ class NeighbourMaintenance {
   NeighbourList<D> list_;
   DeviceBuffer<Vec<D, real>> ref_;
   double threshold_ = 0;
-  int list_lanes_ = 1;
   bool every_step_ = true;
   bool use_list_ = false;
   real cutoff_ = 0;
