@@ -167,9 +167,9 @@ TEST(ColumnCollapse, PairRecordsGiveTheSameState) {
 // Verlet lists (sph.neighbour_list) against the cell walk: the same pairs in the same order (the flume has no
 // periodic axis), so 300 steps with neighbour rebuilds give the same bits; also with the implicit solid viscosity,
 // whose stored couplings are built from the same loop. One lane per particle and per wall, so that the GPU compares
-// the same sums too: a team shares a cell's candidates lane by lane, but a row's slots lane by lane, so with several
-// lanes the partial sums (and their round-off) differ between the two (seen on the H200, session 12, with the default
-// 8 lanes per wall).
+// the same sums too: a team's lanes split each cell's range of the walk, but the list's row as a whole, so with
+// several lanes the partial sums (and their round-off) differ between the two (seen on the H200, session 12, with
+// the default 8 lanes per wall).
 TEST(ColumnCollapse, NeighbourListGivesTheSameState) {
   for (bool implicit : {false, true}) {
     auto c = ColumnCollapseConfig::paper("loose");

@@ -2,6 +2,8 @@
 // the runout stops growing.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "dry_collapse_problem.hpp"
 #include "gransph/solver/granular_solver.hpp"
 
@@ -34,4 +36,29 @@ TEST(DryCollapse, RunsToRest) {
   EXPECT_LT(runout, c.box_length);             // and stopped before the far wall
   EXPECT_NEAR(runout, runout_06, 2 * c.dp);    // the front has stopped
   EXPECT_LT(d.kinetic_solid, 2e-3 * ke_max);   // at rest, up to a slow creep of the surface layer
+}
+
+// The dry solver's time step chosen on the device (Numerics::dt_on_device: no sound speed, c = the solid wave speed)
+// against the host's: the same dt at every step and the same state, through 400 steps of the collapse.
+TEST(DryCollapse, DtOnDeviceGivesTheSameState) {
+  DryCollapseConfig c;
+  auto s = build_dry_collapse(c);
+  Numerics with, without;
+  with.dt_on_device = true;
+  without.dt_on_device = false;
+  GranularSolver<Features<2, Phases::dry_granular>> a(s.particles, s.domain, s.model, with, s.alpha_av);
+  GranularSolver<Features<2, Phases::dry_granular>> b(s.particles, s.domain, s.model, without, s.alpha_av);
+  for (int k = 0; k < 400; ++k) {
+    a.step();
+    b.step();
+    ASSERT_EQ(a.dt(), b.dt()) << "step " << k;
+    ASSERT_EQ(a.dt_limit(), b.dt_limit()) << "step " << k;
+  }
+  EXPECT_EQ(a.time(), b.time());
+  const auto x = a.snapshot(), y = b.snapshot();
+  ASSERT_EQ(x.pos.size(), y.pos.size());
+  EXPECT_EQ(std::memcmp(x.pos.data(), y.pos.data(), x.pos.size() * sizeof(x.pos[0])), 0);
+  EXPECT_EQ(std::memcmp(x.vel.data(), y.vel.data(), x.vel.size() * sizeof(x.vel[0])), 0);
+  EXPECT_EQ(std::memcmp(x.rho.data(), y.rho.data(), x.rho.size() * sizeof(x.rho[0])), 0);
+  EXPECT_GT(a.diagnostics().max_speed_solid, 1e-2);  // the column is moving
 }

@@ -54,7 +54,7 @@ struct Numerics {
   int fixed_dt_check_interval = 16;
   /// The dt reduction and its choice stay on the device; the host reads the dt back with the end-of-step
   /// reduction, in one copy (step_record.hpp: one host round trip per step instead of two; the same dt to the bit).
-  /// The implicit viscosity solves need the dt on the host first and read it back before them.
+  /// With an implicit viscosity (whose solves need the dt on the host first) the step keeps the host path.
   bool dt_on_device = true;
 
   /// The time-step rule as plain numbers (for the device).

@@ -10,6 +10,7 @@
 /// is reported at the end of the step with the message the host path gives.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
