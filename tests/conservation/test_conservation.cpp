@@ -208,6 +208,29 @@ TEST(Conservation, TimeStepCollapseStopsTheRunAtTheStepsStart) {
   EXPECT_EQ(messages[0], messages[1]);
 }
 
+// A non-finite time step (a NaN speed reaches the dt reduction before the watchdog sees it) stops the step the same
+// way on both paths: "collapsed to nan", the state of the step's start.
+TEST(Conservation, NonFiniteTimeStepStopsBothWays) {
+  std::string messages[2];
+  for (bool on_device : {false, true}) {
+    auto s = periodic_box<2>(20, 19);
+    s.particles.vel[4][0] = std::numeric_limits<real>::quiet_NaN();
+    Numerics num;
+    num.dt_on_device = on_device;
+    FluidSolver<FluidFeatures<2>> solver(s.particles, s.domain, s.model, num);
+    try {
+      solver.step();
+      FAIL() << "no NumericalError for a NaN speed";
+    } catch (const NumericalError& e) {
+      messages[on_device] = e.what();
+    }
+    EXPECT_NE(messages[on_device].find("time step collapsed to nan"), std::string::npos) << messages[on_device];
+    EXPECT_EQ(solver.steps(), 0u);
+    EXPECT_EQ(solver.time(), 0.0);
+  }
+  EXPECT_EQ(messages[0], messages[1]);
+}
+
 // The driver checks the initial state before its first frame: a non-finite particle is reported, not written.
 TEST(Conservation, CheckStateNamesANonFiniteInitialParticle) {
   auto s = periodic_box<2>(20, 13);

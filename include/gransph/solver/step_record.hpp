@@ -59,6 +59,9 @@ GRANSPH_HD inline TimeStepChoice time_step_limits(const DtRule& rule, double h, 
   const double dt_v = numax > 0 ? rule.cfl_viscous * h * h / numax : inf;
   if (dt_f < r.dt_adaptive) r = TimeStepChoice{0, dt_f, DtLimit::force};
   if (dt_v < r.dt_adaptive) r = TimeStepChoice{0, dt_v, DtLimit::viscous};
+  // A NaN maximum (a non-finite speed, acceleration or viscosity somewhere) would drop out of the comparisons above
+  // and leave the other limits to choose; it makes the adaptive dt NaN instead, which stops the run.
+  if (!(c == c) || !(vmax == vmax) || !(amax == amax) || !(numax == numax)) r.dt_adaptive = c + vmax + amax + numax;
   if (rule.fixed_dt > 0) return TimeStepChoice{rule.fixed_dt, r.dt_adaptive, DtLimit::fixed};
   r.dt = r.dt_adaptive;
   return r;
