@@ -172,6 +172,18 @@ TEST(Conservation, WatchdogStopsSupersonicParticle) {
   EXPECT_NO_THROW(fine.step());
 }
 
+/// The message of the NumericalError that one step of `solver` must throw ("" and a test failure if none).
+template <class S>
+std::string step_failure(S& solver) {
+  try {
+    solver.step();
+  } catch (const NumericalError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "the step threw no NumericalError";
+  return "";
+}
+
 // A time step that collapses below numerics.dt_min stops the run at the step's start, whether the dt is chosen on the
 // host or on the device (Numerics::dt_on_device: the stages then skip and the host reports it at the end of the
 // step): the same message, naming the active limit, and the state, the time and the step count unchanged.
@@ -184,12 +196,7 @@ TEST(Conservation, TimeStepCollapseStopsTheRunAtTheStepsStart) {
     num.dt_min = 1.0;  // far above any acoustic dt of this box
     FluidSolver<FluidFeatures<2>> solver(s.particles, s.domain, s.model, num);
     const auto before = solver.snapshot();
-    try {
-      solver.step();
-      FAIL() << "no NumericalError for dt below dt_min";
-    } catch (const NumericalError& e) {
-      messages[on_device] = e.what();
-    }
+    messages[on_device] = step_failure(solver);
     EXPECT_NE(messages[on_device].find("time step collapsed"), std::string::npos) << messages[on_device];
     EXPECT_NE(messages[on_device].find("active limit: acoustic CFL"), std::string::npos) << messages[on_device];
     EXPECT_EQ(solver.steps(), 0u);
@@ -218,12 +225,7 @@ TEST(Conservation, NonFiniteTimeStepStopsBothWays) {
     Numerics num;
     num.dt_on_device = on_device;
     FluidSolver<FluidFeatures<2>> solver(s.particles, s.domain, s.model, num);
-    try {
-      solver.step();
-      FAIL() << "no NumericalError for a NaN speed";
-    } catch (const NumericalError& e) {
-      messages[on_device] = e.what();
-    }
+    messages[on_device] = step_failure(solver);
     EXPECT_NE(messages[on_device].find("time step collapsed to nan"), std::string::npos) << messages[on_device];
     EXPECT_EQ(solver.steps(), 0u);
     EXPECT_EQ(solver.time(), 0.0);

@@ -90,6 +90,15 @@ inline TimeStepChoice choose_time_step(const Numerics& n, double h, double c, do
   return r;
 }
 
+/// The time step a step record holds (chosen on the device, Numerics::dt_on_device); throws NumericalError with
+/// choose_time_step's message when it collapsed (the stages then did nothing).
+template <int K>
+TimeStepChoice recorded_time_step(const Numerics& n, const StepRecord<K>& r, std::uint64_t step, double time) {
+  const TimeStepChoice c = r.choice();
+  if (r.collapsed) throw NumericalError(time_step_collapse_message(n.dt_rule(), c, step, time, r.context()));
+  return c;
+}
+
 
 /// The watchdog's rare path, shared by the solvers: the index of the first particle whose state is non-finite, whose
 /// density is not positive, that left a non-periodic side of the domain or (when `phi` is given) whose phi_s is
@@ -438,9 +447,8 @@ class FluidSolver {
     const auto m = transform_reduce_index(n_, DtMaxima{store_.view()}, Maxima<2>::filled(0), MaxOf<2>());
     const double vmax = std::sqrt(m.v[0]);
     const double amax = std::sqrt(m.v[1]);
-    std::ostringstream ctx;
-    ctx << "|u|max " << vmax << " m/s, |a|max " << amax << " m/s^2";
-    const auto c = choose_time_step(num_, model_.h, model_.eos.c0, vmax, amax, model_.nu, steps_, time_, ctx.str());
+    const auto c = choose_time_step(num_, model_.h, model_.eos.c0, vmax, amax, model_.nu, steps_, time_,
+                                    time_step_context(vmax, amax));
     dt_ = c.dt;
     dt_adaptive_ = c.dt_adaptive;
     limit_ = c.limit;
@@ -450,9 +458,7 @@ class FluidSolver {
                                   Maxima<4>::filled(0), MaxOf<4>());
   }
   /// A stage's dt: `fraction` of the step's dt, from the host or the step record.
-  StageDt stage_dt(double fraction) {
-    return dt_on_device_ ? record_.stage_dt(fraction) : StageDt{real(fraction * dt_)};
-  }
+  StageDt stage_dt(double fraction) { return record_.stage_dt(fraction, dt_on_device_, dt_); }
   /// The watchdog and the neighbour skin check, in one reduction; with the dt chosen on the device, its read-back
   /// comes in the same copy (the step's one host round trip). Advances the time and the step count.
   void end_of_step() {
@@ -462,12 +468,7 @@ class FluidSolver {
       transform_reduce_index_into(n_, EndOfStep{store_.view(), domain_, nb_.reference_data()}, Maxima<4>::filled(0),
                                   MaxOf<4>(), record_.end());
       const StepRecord<2> r = record_.read();
-      const TimeStepChoice ch{r.dt, r.dt_adaptive, static_cast<DtLimit>(r.limit)};
-      if (r.collapsed) {  // the stages did nothing: the state is the step's start
-        std::ostringstream ctx;
-        ctx << "|u|max " << r.vmax << " m/s, |a|max " << r.amax << " m/s^2";
-        throw NumericalError(time_step_collapse_message(num_.dt_rule(), ch, steps_, time_, ctx.str()));
-      }
+      const TimeStepChoice ch = recorded_time_step(num_, r, steps_, time_);
       dt_ = ch.dt;
       dt_adaptive_ = ch.dt_adaptive;
       limit_ = ch.limit;

@@ -584,7 +584,7 @@ class GranularSolver {
   /// A stage over `fraction` of the step's dt (0.5: the predictor, 1: the corrector).
   void stage(double fraction, int which) {
     profile::Scope prof("stage:integrate");
-    const StageDt dt = dt_on_device_ ? record_.stage_dt(fraction) : StageDt{real(fraction * dt_)};
+    const StageDt dt = record_.stage_dt(fraction, dt_on_device_, dt_);
     parallel_for(which == 0 ? "granular_predictor" : "granular_corrector", n_,
                  kernels::GranularStage<D, kTwoPhase>{store_.view(), view(), store_.pos0.data(), store_.vel0.data(),
                                                       store_.vel_s0.data(), store_.rho0.data(),
@@ -616,7 +616,8 @@ class GranularSolver {
     const double numax = m.v[2];
     const double cs = std::sqrt(m.v[3]);
     const double c = std::max(kTwoPhase ? double(m_.eos.c0) : 0.0, cs);
-    const auto ch = choose_time_step(num_, m_.h, c, vmax, amax, numax, steps_, time_, dt_context(vmax, amax, numax, cs));
+    const auto ch =
+        choose_time_step(num_, m_.h, c, vmax, amax, numax, steps_, time_, time_step_context(vmax, amax, numax, cs));
     dt_ = ch.dt;
     dt_adaptive_ = ch.dt_adaptive;
     limit_ = ch.limit;
@@ -634,11 +635,7 @@ class GranularSolver {
       transform_reduce_index_into(n_, EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
                                   Maxima<4>::filled(0), MaxOf<4>(), record_.end());
       const StepRecord<4> r = record_.read();
-      const TimeStepChoice ch{r.dt, r.dt_adaptive, static_cast<DtLimit>(r.limit)};
-      if (r.collapsed) {  // the stages did nothing: the state is the step's start
-        throw NumericalError(time_step_collapse_message(num_.dt_rule(), ch, steps_, time_,
-                                                        dt_context(r.vmax, r.amax, r.numax, r.c_solid)));
-      }
+      const TimeStepChoice ch = recorded_time_step(num_, r, steps_, time_);
       dt_ = ch.dt;
       dt_adaptive_ = ch.dt_adaptive;
       limit_ = ch.limit;
@@ -650,12 +647,6 @@ class GranularSolver {
     ++steps_;
     watch(m);
     nb_.update(m.v[1], m.v[2], dt_);
-  }
-  static std::string dt_context(double vmax, double amax, double numax, double cs) {
-    std::ostringstream ctx;
-    ctx << "|u|max " << vmax << " m/s, |a|max " << amax << " m/s^2, nu max " << numax << " m^2/s, solid wave speed "
-        << cs << " m/s";
-    return ctx.str();
   }
   /// Throws NumericalError (naming the first bad or the fastest particle) when the reduced state is bad.
   void watch(const Maxima<4>& m) {

@@ -81,6 +81,19 @@ inline std::string time_step_collapse_message(const DtRule& rule, const TimeStep
   return s.str();
 }
 
+/// What a time-step choice saw, for the messages: the largest speed and acceleration, and in granular scenes the
+/// largest viscosity and the solid wave speed.
+inline std::string time_step_context(double vmax, double amax) {
+  std::ostringstream s;
+  s << "|u|max " << vmax << " m/s, |a|max " << amax << " m/s^2";
+  return s.str();
+}
+inline std::string time_step_context(double vmax, double amax, double numax, double cs) {
+  std::ostringstream s;
+  s << time_step_context(vmax, amax) << ", nu max " << numax << " m^2/s, solid wave speed " << cs << " m/s";
+  return s.str();
+}
+
 /// What one step leaves in device memory for the host to read in one copy at its end: the reduction the dt is
 /// chosen from (K maxima: |u|^2, |a|^2 and, granular, the viscosity and the solid wave speed^2), the choice, and
 /// the end-of-step reduction (watchdog and skin check).
@@ -92,6 +105,12 @@ struct StepRecord {
   double vmax, amax, numax, c_solid;  ///< what the choice saw, for the messages
   int limit;                          ///< DtLimit
   int collapsed;                      ///< 1: the dt collapsed; the stages did nothing
+
+  TimeStepChoice choice() const { return TimeStepChoice{dt, dt_adaptive, static_cast<DtLimit>(limit)}; }
+  /// What the choice saw (time_step_context): the fluid's two maxima, or the granular four.
+  std::string context() const {
+    return K >= 4 ? time_step_context(vmax, amax, numax, c_solid) : time_step_context(vmax, amax);
+  }
 };
 
 /// One thread: the dt of `rule` from the reduction in rec->dt_maxima. K = 2 (fluid): sound speed c0 and the
@@ -145,8 +164,11 @@ class StepRecordBuffer {
   const double* dt() { return field<double>(offsetof(StepRecord<K>, dt)); }
   const int* collapsed() { return field<int>(offsetof(StepRecord<K>, collapsed)); }
   StepRecord<K>* data() { return buf_.data(); }
-  /// The stage dt read from the record: `fraction` of the chosen dt.
-  StageDt stage_dt(double fraction) { return StageDt{real(0), dt(), collapsed(), fraction}; }
+  /// A stage's dt, `fraction` of the step's: read from the record when the device chose it (`from_record`), else
+  /// `fraction` of the host's `host_dt`.
+  StageDt stage_dt(double fraction, bool from_record, double host_dt) {
+    return from_record ? StageDt{real(0), dt(), collapsed(), fraction} : StageDt{real(fraction * host_dt)};
+  }
   /// The whole record on the host (on the GPU it waits for the work queued before it: the step's one round trip).
   StepRecord<K> read() const {
     StepRecord<K> r;
