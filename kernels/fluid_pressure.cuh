@@ -25,7 +25,7 @@ struct EosPressure {
       pa = eos.pressure(p.rho[a]);
       p.pressure[a] = pa;
     }
-    if (pair) pair[a] = FluidPairState<D>{wall ? -p.mass[a] : p.mass[a], p.rho[a], pa, p.vel[a]};
+    if (pair) pair[a] = FluidPairState<D>::make(wall ? -p.mass[a] : p.mass[a], p.rho[a], pa, p.vel[a]);
   }
 };
 
@@ -34,8 +34,8 @@ template <int D>
 GRANSPH_INLINE FluidPairState<D> fluid_pair_state_of(const ParticleView<D>& p, const FluidPairState<D>* pair,
                                                      index_t b) {
   if (pair) return pair[b];
-  return FluidPairState<D>{p.type[b] == static_cast<std::uint8_t>(ParticleType::wall) ? -p.mass[b] : p.mass[b],
-                           p.rho[b], p.pressure[b], p.vel[b]};
+  return FluidPairState<D>::make(p.type[b] == static_cast<std::uint8_t>(ParticleType::wall) ? -p.mass[b] : p.mass[b],
+                                 p.rho[b], p.pressure[b], p.vel[b]);
 }
 
 /// Adami et al. (2012) wall state: p_w = (sum_f p_f W + (g - a_w) . sum_f rho_f r_wf W) / sum_f W, the wall density
@@ -88,10 +88,7 @@ struct AdamiWallState {
       p.rho[a] = eos.rho0;
       p.vel_ghost[a] = uw;
     }
-    if (pair && L.lane == 0) {
-      pair[a].rho = p.rho[a];
-      pair[a].p = p.pressure[a];
-    }
+    if (pair && L.lane == 0) pair[a].set_state(p.rho[a], p.pressure[a]);
   }
 };
 

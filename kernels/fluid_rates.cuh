@@ -76,11 +76,10 @@ struct FluidRates {
       if (!wall_b && m.delta > real(0)) {
         real drho_ab = rhoa - rhob;
         if (m.delta_hydrostatic) drho_ab -= rho0 * dot(m.gravity, r) * inv_c02;
-        drho += m.delta * m.h * c0 * (mb / rhob) * real(2) * drho_ab * F;
+        drho += m.delta * m.h * c0 * nb.vol * real(2) * drho_ab * F;  // nb.vol = mb / rhob
       }
       // Pressure.
-      const real pb = nb.p;
-      acc -= gw * (mb * (pa_rho2 + pb / (rhob * rhob)));
+      acc -= gw * (mb * (pa_rho2 + nb.p_rho2));  // nb.p_rho2 = pb / (rhob rhob)
       // Laminar viscosity (Morris et al. 1997).
       const Vec<D, real> vab = va - vb_visc;
       if (m.nu > real(0)) {

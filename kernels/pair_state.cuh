@@ -28,17 +28,36 @@ struct alignas(16) PairState {
   GRANSPH_INLINE real mass() const { return m < real(0) ? -m : m; }
 };
 
-/// The single-phase fluid's record (FluidRates, AdamiWallState): mass (negative for walls), density, pressure and
-/// velocity; 32 B in 2D and 3D in float. Written by EosPressure for every particle; AdamiWallState rewrites an
-/// Adami wall's density and pressure.
+/// The single-phase fluid's record (FluidRates, AdamiWallState): mass (negative for walls), density, pressure,
+/// velocity, and the two quotients of the pair sums that depend on b alone, p/rho^2 and |m|/rho, computed once per
+/// particle instead of once per pair (the same IEEE operations, so the sums keep their bits); 32 B in 2D and 3D in
+/// float. Written by EosPressure for every particle; AdamiWallState rewrites an Adami wall's density and pressure
+/// (and the quotients) with set_state.
 template <int D>
 struct alignas(16) FluidPairState {
-  real m;    ///< mass, negative for wall particles
-  real rho;  ///< density
-  real p;    ///< pressure
+  real m;       ///< mass, negative for wall particles
+  real rho;     ///< density
+  real p;       ///< pressure
+  real p_rho2;  ///< p / (rho rho)
+  real vol;     ///< |m| / rho
   Vec<D, real> v;  ///< velocity (walls: the wall's own; the no-slip ghost is read apart)
   GRANSPH_INLINE bool wall() const { return m < real(0); }
   GRANSPH_INLINE real mass() const { return m < real(0) ? -m : m; }
+  /// The record of a particle of mass `mass` (negative for walls), density rho, pressure pr and velocity vel.
+  static GRANSPH_INLINE FluidPairState make(real mass, real density, real pr, const Vec<D, real>& vel) {
+    FluidPairState s;
+    s.m = mass;
+    s.v = vel;
+    s.set_state(density, pr);
+    return s;
+  }
+  /// Sets density and pressure and the quotients that follow from them.
+  GRANSPH_INLINE void set_state(real density, real pr) {
+    rho = density;
+    p = pr;
+    p_rho2 = pr / (density * density);
+    vol = mass() / density;
+  }
 };
 
 }  // namespace gransph::kernels

@@ -212,6 +212,86 @@ void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0, bo
   EXPECT_GT(pairs, static_cast<std::size_t>(n));  // not only self-pairs
 }
 
+/// The rows of a NeighbourList hold, for every particle, the cell walk's candidates within the cutoff in the walk's
+/// order, whatever the row's length modulo the chunk the build stores at once (neighbour_list.hpp): the particles
+/// cluster towards one corner so that the rows run from a few entries to ~100 and every remainder occurs.
+template <int D>
+void check_list_rows(unsigned seed) {
+  Case<D> c;
+  c.periodic = 0;
+  c.reach = 1;
+  c.support = real(0.1);
+  for (int a = 0; a < D; ++a) {
+    c.lo[a] = 0;
+    c.hi[a] = 1;
+  }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < (D == 2 ? 3000 : 6000); ++i) {
+    Vec<D, real> x;
+    for (int a = 0; a < D; ++a) x[a] = real(u(rng) * u(rng));  // denser towards the origin
+    c.pos.push_back(x);
+  }
+  const index_t n = static_cast<index_t>(c.pos.size());
+  const auto grid = make_cell_grid<D, real>(c.lo, c.hi, 0u, c.support, 1);
+  std::vector<std::uint8_t> type(n, 0);
+  std::vector<index_t> id(n);
+  for (index_t i = 0; i < n; ++i) id[i] = i;
+  DeviceBuffer<Vec<D, real>> dpos, spos(n);
+  dpos.upload(c.pos);
+  DeviceBuffer<std::uint8_t> dtype;
+  dtype.upload(type);
+  DeviceBuffer<index_t> did;
+  did.upload(id);
+  NeighbourSearch<D> ns;
+  ns.configure(grid);
+  ns.build(dpos.data(), dtype.data(), did.data(), n);
+  gather(ns.permutation(), dpos.data(), spos.data(), n);
+  NeighbourList<D> nl;
+  nl.build(grid, ns.cell_start(), ns.cell_end(), spos.data(), n, c.support);
+  EXPECT_EQ(nl.capacity() % detail::kListChunk, 0u) << "rows must be whole chunks";
+  EXPECT_GE(nl.capacity(), nl.longest());
+
+  const index_t cap = nl.capacity();
+  const NeighbourListView v = nl.view();
+  DeviceBuffer<index_t> rows(static_cast<std::size_t>(n) * cap), counts(n), walk(static_cast<std::size_t>(n) * cap),
+      walk_counts(n);
+  index_t* R = rows.data();
+  index_t* C = counts.data();
+  index_t* W = walk.data();
+  index_t* WC = walk_counts.data();
+  const index_t* cs = ns.cell_start();
+  const index_t* ce = ns.cell_end();
+  const Vec<D, real>* P = spos.data();
+  const real s2 = c.support * c.support;
+  parallel_for("test_list_rows", n, [=] GRANSPH_HD(index_t a) {
+    C[a] = v.count[a];
+    for (index_t k = 0; k < v.count[a]; ++k)
+      R[static_cast<std::size_t>(a) * cap + k] = v.index[static_cast<std::size_t>(a) * v.capacity + k];
+    index_t k = 0;
+    for_each_neighbour(grid, cs, ce, P, P[a], s2, [&](index_t b, const Vec<D, real>&, real) {
+      if (k < cap) W[static_cast<std::size_t>(a) * cap + k] = b;
+      ++k;
+    });
+    WC[a] = k;
+  });
+  const auto rh = rows.download(), ch = counts.download(), wh = walk.download(), wch = walk_counts.download();
+  ASSERT_EQ(ch, wch) << "the row lengths differ from the cell walk's counts";
+  std::vector<bool> remainder(detail::kListChunk, false);
+  index_t shortest = cap;
+  for (index_t a = 0; a < n; ++a) {
+    remainder[ch[a] % detail::kListChunk] = true;
+    shortest = std::min(shortest, ch[a]);
+    for (index_t k = 0; k < ch[a]; ++k)
+      ASSERT_EQ(rh[static_cast<std::size_t>(a) * cap + k], wh[static_cast<std::size_t>(a) * cap + k])
+          << "row " << a << " entry " << k << " of " << ch[a];
+  }
+  EXPECT_EQ(std::count(remainder.begin(), remainder.end(), true), static_cast<long>(detail::kListChunk))
+      << "not every row length modulo the chunk occurred";
+  EXPECT_LT(shortest, detail::kListChunk);
+  EXPECT_GT(nl.longest(), 4 * detail::kListChunk);
+}
+
 }  // namespace
 
 TEST(NeighbourSearch, BruteForce2DOpen) { check_against_brute_force(make_case<2>(1, 0u, 800)); }
@@ -262,6 +342,8 @@ TEST(NeighbourSearch, ListSkin3DPeriodicAllHalfCells) {
 TEST(NeighbourSearch, ListSkin3DOpenHalfCellsRows) {  // the 3D default (two cells per support, rows): same order too
   check_against_brute_force(with_rows(make_case<3>(46, 0u, 1500, 2)), 0.1, 10, true);
 }
+TEST(NeighbourSearch, ListRowsHoldTheCellWalk2D) { check_list_rows<2>(51); }
+TEST(NeighbourSearch, ListRowsHoldTheCellWalk3D) { check_list_rows<3>(52); }
 TEST(NeighbourSearch, ListWithoutSkin2DPeriodicX) { check_against_brute_force(make_case<2>(45, 1u, 800), 0, 0, true); }
 
 TEST(NeighbourSearch, HalfCellsNeedFivePeriodicCellsAndReachOneOrTwo) {

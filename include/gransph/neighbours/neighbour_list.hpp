@@ -18,8 +18,13 @@
 namespace gransph {
 
 namespace detail {
+/// Entries a row is written in: the build holds them in registers and stores them as one 32 B sector (two 16 B
+/// stores on the GPU). One 4 B store per entry left each warp store touching 32 rows' lines with a partial sector,
+/// which made the build cost ~3x a force pass in 3D (docs/performance.md, session 13). Rows are a multiple long.
+constexpr index_t kListChunk = 8;
+
 /// Fills row a with the particles of the cell walk within `cutoff2` of particle a (a itself included, as in the
-/// walk); counts all of them, so that a row longer than the capacity is seen.
+/// walk); counts all of them, so that a row longer than the capacity (a multiple of kListChunk) is seen.
 template <int D>
 struct FillNeighbourList {
   CellGrid<D, real> grid;
@@ -33,11 +38,32 @@ struct FillNeighbourList {
   GRANSPH_HD void operator()(index_t a) const {
     index_t c = 0;
     index_t* row = index + static_cast<std::size_t>(a) * capacity;
+    // The last kListChunk entries, newest in e7: a shift instead of an indexed write keeps them in registers.
+    index_t e0 = 0, e1 = 0, e2 = 0, e3 = 0, e4 = 0, e5 = 0, e6 = 0, e7 = 0;
     for_each_neighbour(grid, cell_start, cell_end, pos, pos[a], cutoff2, [&](index_t b, const Vec<D, real>&, real) {
-      if (c < capacity) row[c] = b;
+      e0 = e1; e1 = e2; e2 = e3; e3 = e4; e4 = e5; e5 = e6; e6 = e7; e7 = b;
       ++c;
+      if (c % kListChunk == 0 && c <= capacity) store_chunk(row + (c - kListChunk), e0, e1, e2, e3, e4, e5, e6, e7);
     });
+    // The partial chunk at the end: its r entries are the newest r, written newest (e7) first, shifting down.
+    const index_t r = c % kListChunk;
+    if (c <= capacity) {
+      for (index_t k = r; k-- > 0;) {
+        row[c - r + k] = e7;
+        e7 = e6; e6 = e5; e5 = e4; e4 = e3; e3 = e2; e2 = e1; e1 = e0;
+      }
+    }
     count[a] = c;
+  }
+  static GRANSPH_INLINE void store_chunk(index_t* p, index_t e0, index_t e1, index_t e2, index_t e3, index_t e4,
+                                         index_t e5, index_t e6, index_t e7) {
+#ifdef __CUDA_ARCH__
+    // Rows start at multiples of kListChunk entries of a cudaMalloc'd buffer: 32 B aligned.
+    reinterpret_cast<uint4*>(p)[0] = make_uint4(e0, e1, e2, e3);
+    reinterpret_cast<uint4*>(p)[1] = make_uint4(e4, e5, e6, e7);
+#else
+    p[0] = e0; p[1] = e1; p[2] = e2; p[3] = e3; p[4] = e4; p[5] = e5; p[6] = e6; p[7] = e7;
+#endif
   }
 };
 struct RowLength {
@@ -51,7 +77,8 @@ template <int D>
 class NeighbourList {
  public:
   /// Builds the rows from the cell lists of `grid` (cell_start/end over the sorted positions `pos`). One
-  /// max-reduction per build checks the capacity; a fuller row grows it (with 1/8 to spare) and the build is redone.
+  /// max-reduction per build checks the capacity; a fuller row grows it (with 1/8 to spare, rounded up to a whole
+  /// chunk) and the build is redone.
   void build(const CellGrid<D, real>& grid, const index_t* cell_start, const index_t* cell_end,
              const Vec<D, real>* pos, index_t n, real cutoff) {
     count_.resize(n);
@@ -63,7 +90,7 @@ class NeighbourList {
                                                 capacity_});
       longest_ = static_cast<index_t>(reduce_max<double>(n, detail::RowLength{count_.data()}, 0.0));
       if (longest_ <= capacity_) break;
-      capacity_ = longest_ + longest_ / 8 + 4;
+      capacity_ = (longest_ + longest_ / 8 + 4 + detail::kListChunk - 1) / detail::kListChunk * detail::kListChunk;
     }
   }
 
