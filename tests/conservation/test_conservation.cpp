@@ -233,6 +233,22 @@ TEST(Conservation, NonFiniteTimeStepStopsBothWays) {
   EXPECT_EQ(messages[0], messages[1]);
 }
 
+// A granular scene's acoustic limit takes max(c0, solid wave speed); a NaN wave speed must not drop out of it
+// (std::max(c0, NaN) is c0), so that the dt is NaN and the run stops at the step's start, as for a NaN speed.
+TEST(Conservation, NanSolidWaveSpeedMakesTheTimeStepNan) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(granular_wave_speed(40.0, 3.0), 40.0);
+  EXPECT_EQ(granular_wave_speed(40.0, 55.0), 55.0);
+  EXPECT_EQ(granular_wave_speed(0.0, 3.0), 3.0);  // dry scenes: c0 = 0
+  EXPECT_TRUE(std::isnan(granular_wave_speed(40.0, nan)));
+  const DtRule rule{0.25, 0.25, 0.125, 0.0, 1e-12};  // CFLs, no fixed dt, dt_min
+  const TimeStepChoice finite = time_step_limits(rule, 1e-3, granular_wave_speed(40.0, 3.0), 0.1, 1.0, 1e-3);
+  EXPECT_FALSE(time_step_collapsed(rule, finite));
+  const TimeStepChoice bad = time_step_limits(rule, 1e-3, granular_wave_speed(40.0, nan), 0.1, 1.0, 1e-3);
+  EXPECT_TRUE(std::isnan(bad.dt));
+  EXPECT_TRUE(time_step_collapsed(rule, bad));
+}
+
 // The driver checks the initial state before its first frame: a non-finite particle is reported, not written.
 TEST(Conservation, CheckStateNamesANonFiniteInitialParticle) {
   auto s = periodic_box<2>(20, 13);

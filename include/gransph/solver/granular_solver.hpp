@@ -615,7 +615,7 @@ class GranularSolver {
     const double amax = std::sqrt(m.v[1]);
     const double numax = m.v[2];
     const double cs = std::sqrt(m.v[3]);
-    const double c = std::max(kTwoPhase ? double(m_.eos.c0) : 0.0, cs);
+    const double c = granular_wave_speed(kTwoPhase ? double(m_.eos.c0) : 0.0, cs);
     const auto ch =
         choose_time_step(num_, m_.h, c, vmax, amax, numax, steps_, time_, time_step_context(vmax, amax, numax, cs));
     dt_ = ch.dt;

@@ -67,6 +67,11 @@ GRANSPH_HD inline TimeStepChoice time_step_limits(const DtRule& rule, double h, 
   return r;
 }
 
+/// The wave speed of a granular scene's acoustic limit: max(c0, cs) of the fluid's sound speed and the largest solid
+/// wave speed, except that a NaN cs is returned (std::max(c0, NaN) is c0, which dropped a NaN wave speed out of the
+/// limit; it now makes the dt NaN, as a NaN maximum does).
+GRANSPH_HD inline double granular_wave_speed(double c0, double cs) { return (c0 < cs || !(cs == cs)) ? cs : c0; }
+
 /// True when an adaptive choice must stop the run: below dt_min or not finite (x - x is 0 only for finite x).
 GRANSPH_HD inline bool time_step_collapsed(const DtRule& rule, const TimeStepChoice& c) {
   return c.limit != DtLimit::fixed && (!(c.dt >= rule.dt_min) || !(c.dt - c.dt == 0));
@@ -128,7 +133,7 @@ struct ChooseStepOnDevice {
     if constexpr (K >= 4) {
       numax = m.v[2];
       cs = sqrt(m.v[3]);
-      c = c0 < cs ? cs : c0;  // std::max(c0, cs), as the host path
+      c = granular_wave_speed(c0, cs);  // as the host path
     }
     const TimeStepChoice ch = time_step_limits(rule, h, c, vmax, amax, numax);
     rec->dt = ch.dt;
