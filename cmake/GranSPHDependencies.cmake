@@ -51,6 +51,10 @@ if(GRANSPH_BACKEND STREQUAL "cuda")
   set(CMAKE_CUDA_STANDARD_REQUIRED ON)
   find_package(CUDAToolkit REQUIRED)
   target_compile_definitions(gransph_deps INTERFACE GRANSPH_BACKEND_CUDA=1)
+  # Blocks of 128 threads that every kernel must fit on one SM (0: no bound, the compiler picks the registers);
+  # 8 caps a kernel at 64 registers (docs/performance.md, session 13).
+  set(GRANSPH_CUDA_MIN_BLOCKS "0" CACHE STRING "CUDA __launch_bounds__ minimum blocks per SM (0: none)")
+  target_compile_definitions(gransph_deps INTERFACE GRANSPH_CUDA_MIN_BLOCKS=${GRANSPH_CUDA_MIN_BLOCKS})
   target_link_libraries(gransph_deps INTERFACE CUDA::cudart)
   target_compile_options(gransph_deps INTERFACE
     $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr --extended-lambda -Xcompiler=-fopenmp>)

@@ -48,15 +48,16 @@ struct alignas(16) FluidPairState {
     FluidPairState s;
     s.m = mass;
     s.v = vel;
-    s.set_state(density, pr);
+    s.set_state(density, pr, mass < real(0) ? -mass : mass);
     return s;
   }
-  /// Sets density and pressure and the quotients that follow from them.
-  GRANSPH_INLINE void set_state(real density, real pr) {
+  /// Sets density and pressure and the quotients that follow from them; `abs_mass` is |m| (passed in, so that a
+  /// pass that rewrites the record need not read it back first).
+  GRANSPH_INLINE void set_state(real density, real pr, real abs_mass) {
     rho = density;
     p = pr;
     p_rho2 = pr / (density * density);
-    vol = mass() / density;
+    vol = abs_mass / density;
   }
 };
 

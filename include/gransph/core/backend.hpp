@@ -41,18 +41,27 @@ inline void cuda_check(cudaError_t err, const char* what) {
 #define GRANSPH_CUDA_CHECK(call) ::gransph::cuda_check((call), #call)
 
 namespace detail {
+/// Threads per block of every launch.
+constexpr int kBlock = 128;
+// GRANSPH_CUDA_MIN_BLOCKS > 0 (CMake cache): each kernel must fit that many blocks per SM, which caps its registers
+// at 65536 / (kBlock x that); more resident warps hide more latency, but a cap too low spills to local memory.
+#if defined(GRANSPH_CUDA_MIN_BLOCKS) && GRANSPH_CUDA_MIN_BLOCKS > 0
+#define GRANSPH_LAUNCH_BOUNDS __launch_bounds__(::gransph::detail::kBlock, GRANSPH_CUDA_MIN_BLOCKS)
+#else
+#define GRANSPH_LAUNCH_BOUNDS
+#endif
 // Internal linkage (static): every translation unit gets its own instantiation, stub and registration. With external
 // linkage, a binary whose translation units instantiate the same kernel (e.g. two test files running the same
 // solver) ends up with one host stub registered by several device modules, which crashed on the H100.
 template <class F>
-static __global__ void for_each_index_kernel(index_t n, F f) {
+static __global__ void GRANSPH_LAUNCH_BOUNDS for_each_index_kernel(index_t n, F f) {
   const index_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) f(i);
 }
 // Team launch: thread t works on particle t / L as lane t % L (teams never straddle a warp: L divides 32 and the
 // block size). A team is wholly in or out of range, so its lanes reach the shuffles together.
 template <class F>
-static __global__ void for_each_index_lanes_kernel(index_t n, int L, F f) {
+static __global__ void GRANSPH_LAUNCH_BOUNDS for_each_index_lanes_kernel(index_t n, int L, F f) {
   const unsigned long long t = static_cast<unsigned long long>(blockIdx.x) * blockDim.x + threadIdx.x;
   const unsigned long long i = t / static_cast<unsigned>(L);
   if (i >= n) return;
@@ -83,7 +92,7 @@ void parallel_for(const char* name, index_t n, const F& f) {
   if (n == 0) return;
   profile::Scope prof(name);  // times the launch only when profiling is on
 #if defined(GRANSPH_BACKEND_CUDA)
-  constexpr int block = 128;
+  constexpr int block = detail::kBlock;
   const unsigned grid = (n + block - 1) / block;
   detail::for_each_index_kernel<<<grid, block>>>(n, f);
   detail::check_launch(name);
@@ -105,7 +114,7 @@ void parallel_for_lanes(const char* name, index_t n, int lanes, const F& f) {
   if (!valid_lane_count(lanes))
     throw BackendError(std::string("kernel '") + name + "': " + std::to_string(lanes) +
                        " lanes per particle; a team must be a power of two from 1 to 32");
-  constexpr int block = 128;
+  constexpr int block = detail::kBlock;
   const unsigned long long threads = static_cast<unsigned long long>(n) * static_cast<unsigned>(lanes);
   const unsigned grid = static_cast<unsigned>((threads + block - 1) / block);
   detail::for_each_index_lanes_kernel<<<grid, block>>>(n, lanes, f);
