@@ -25,6 +25,13 @@ bool thrust_reductions() {
   }();
   return on;
 }
+bool two_pass_reductions() {
+  static const bool on = [] {
+    const char* v = std::getenv("GRANSPH_TWO_PASS_REDUCE");
+    return v && *v && *v != '0';
+  }();
+  return on;
+}
 }  // namespace detail
 #endif
 

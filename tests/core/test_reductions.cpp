@@ -84,3 +84,33 @@ TEST(Reductions, IntoDeviceMemoryGivesTheSameResult) {
   Sums<3> none;
   EXPECT_THROW(out.copy_out(&none, 2, 1), std::out_of_range);
 }
+
+namespace {
+// Reads the reduced result and writes a function of it: run as the epilogue, it must see the finished result.
+struct DoubleTheResult {
+  const Sums<3>* result;
+  double* doubled;
+  GRANSPH_HD void operator()(index_t) const { *doubled = 2 * result->v[0] + result->v[1]; }
+};
+}  // namespace
+
+// The epilogue of a reduction into device memory (the dt choice of the solvers) runs once, after the result is
+// written, at every size (on the GPU: in the last block of the one-pass kernel, which also resets its ticket, so
+// the reductions that follow are right too).
+TEST(Reductions, EpilogueSeesTheFinishedResult) {
+  DeviceBuffer<Sums<3>> out;
+  out.resize(1);
+  DeviceBuffer<double> doubled;
+  doubled.resize(1);
+  for (int round = 0; round < 2; ++round) {
+    for (index_t n : kSizes) {
+      double expect = 0;
+      for (index_t i = 0; i < n; ++i) expect += value(i);
+      transform_reduce_index_into(n, Three{}, Sums<3>::zero(), SumOf<3>(), out.data(),
+                                  DoubleTheResult{out.data(), doubled.data()});
+      double got = -1;
+      doubled.copy_out(&got, 0, 1);
+      EXPECT_EQ(got, 2 * expect + double(n)) << "n = " << n << ", round " << round;
+    }
+  }
+}

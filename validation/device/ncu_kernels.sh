@@ -33,16 +33,19 @@ rows = [r for r in csv.reader(open(sys.argv[1])) if len(r) > 10]
 if not rows:
     print("  no kernel rows"); sys.exit(0)
 h = rows[0]; rows = rows[1:]
-ix = {k: h.index(k) for k in ("ID", "Kernel Name", "Metric Name", "Metric Unit", "Metric Value") if k in h}
-want = {"Duration": "dur", "Registers Per Thread": "regs", "Achieved Occupancy": "occ", "Compute (SM) Throughput": "sm%",
-        "Memory Throughput": "mem%", "L1/TEX Hit Rate": "L1hit", "L2 Hit Rate": "L2hit", "DRAM Throughput": "dram%"}
+ix = {k: h.index(k) for k in ("ID", "Kernel Name", "Section Name", "Metric Name", "Metric Unit", "Metric Value")}
+sol, mwa = "GPU Speed Of Light Throughput", "Memory Workload Analysis"
+want = {(sol, "Duration"): "dur", ("Launch Statistics", "Registers Per Thread"): "regs",
+        ("Occupancy", "Theoretical Occupancy"): "occ_max", ("Occupancy", "Achieved Occupancy"): "occ",
+        (sol, "Compute (SM) Throughput"): "sm%", (sol, "Memory Throughput"): "mem%",
+        (sol, "L1/TEX Cache Throughput"): "l1%", (sol, "DRAM Throughput"): "dram%", (mwa, "L1/TEX Hit Rate"): "L1hit",
+        (mwa, "L2 Hit Rate"): "L2hit", (mwa, "Local Memory Spilling Requests"): "spills"}
 k = {}
 for r in rows:
-    m = r[ix["Metric Name"]]
-    if m in want:
-        kid = r[ix["ID"]]
+    key = (r[ix["Section Name"]], r[ix["Metric Name"]])
+    if key in want:
         name = re.sub(r"^.*?kernels::", "", r[ix["Kernel Name"]])[:48]
-        k.setdefault(kid, {"name": name})[want[m]] = (r[ix["Metric Value"]], r[ix["Metric Unit"]])
+        k.setdefault(r[ix["ID"]], {"name": name})[want[key]] = (r[ix["Metric Value"]], r[ix["Metric Unit"]])
 for kid, d in k.items():
     cols = " ".join(f"{w}={d[w][0]}{d[w][1] if w == 'dur' else ''}" for w in want.values() if w in d)
     print(f"  {d['name']:48s} {cols}")

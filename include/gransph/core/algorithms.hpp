@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <type_traits>
 
 #include <thrust/copy.h>
 #include <thrust/execution_policy.h>
@@ -41,12 +42,20 @@ TempAllocator& temp_allocator();
 }  // namespace detail
 #endif
 
+/// What a reduction into device memory runs after it has written its result: nothing, or a functor called once as
+/// f(0) (on the GPU by the thread that wrote the result, inside the reduction's kernel; on the CPU on the host), e.g.
+/// the time-step choice from the reduced maxima. One launch less than a separate one-thread kernel.
+struct NoEpilogue {
+  GRANSPH_HD void operator()(index_t) const {}
+};
+
 #if defined(GRANSPH_BACKEND_CUDA)
 namespace detail {
-// A two-kernel reduction of our own (per-block partials, then one block over them): two launches and nothing else
-// on the host. Thrust's and CUB's dispatch (a size query, then the reduction, plus device and occupancy queries)
-// cost tens of microseconds of host time per call, which at the sizes of a step is more than the reduction
-// (docs/performance.md, session 9). Fixed block count for a given n, so the result is deterministic.
+// A reduction of our own: per-block partials, and the block that finishes last reduces them (one launch, nothing
+// else on the host). Thrust's and CUB's dispatch (a size query, then the reduction, plus device and occupancy
+// queries) cost tens of microseconds of host time per call, which at the sizes of a step is more than the reduction
+// (docs/performance.md, session 9). Fixed block count for a given n and a fixed order over the partials, so the
+// result is deterministic, and the same bits as the two-kernel form (GRANSPH_TWO_PASS_REDUCE=1, for A/B).
 constexpr int kReduceBlock = 256;
 constexpr int kReduceMaxBlocks = 1024;
 inline int reduce_blocks(index_t n) {
@@ -60,10 +69,21 @@ __device__ void reduce_block_in_shared(T* s, Op op) {
     __syncthreads();
   }
 }
+/// The blocks of a one-pass reduction that have written their partial; the last one resets it. Per translation
+/// unit (static), like the kernels; the reductions run one after another on one stream.
+static __device__ unsigned reduce_ticket = 0;
+/// A partial written by another block of the running kernel: read from L2 (the L1 caches are not coherent).
+template <class T>
+__device__ T load_from_l2(const T* p) {
+  static_assert(sizeof(T) % sizeof(unsigned) == 0 && alignof(T) >= alignof(unsigned), "word-sized records only");
+  T r;
+  unsigned* d = reinterpret_cast<unsigned*>(&r);
+  const unsigned* src = reinterpret_cast<const unsigned*>(p);
+  for (unsigned k = 0; k < sizeof(T) / sizeof(unsigned); ++k) d[k] = __ldcg(src + k);
+  return r;
+}
 template <class T, class F, class Op>
-static __global__ void __launch_bounds__(kReduceBlock) reduce_partials_kernel(index_t n, F f, T init, Op op,
-                                                                              T* partial) {
-  __shared__ T s[kReduceBlock];
+__device__ T reduce_this_blocks_share(index_t n, const F& f, T init, Op op, T* s) {
   T acc = init;
   const unsigned long long stride = static_cast<unsigned long long>(gridDim.x) * kReduceBlock;  // 64-bit: no wrap
   for (unsigned long long i = static_cast<unsigned long long>(blockIdx.x) * kReduceBlock + threadIdx.x; i < n;
@@ -72,31 +92,77 @@ static __global__ void __launch_bounds__(kReduceBlock) reduce_partials_kernel(in
   s[threadIdx.x] = acc;
   __syncthreads();
   reduce_block_in_shared(s, op);
-  if (threadIdx.x == 0) partial[blockIdx.x] = s[0];
+  return s[0];
 }
-template <class T, class Op>
+template <class T, class F, class Op>
+static __global__ void __launch_bounds__(kReduceBlock) reduce_partials_kernel(index_t n, F f, T init, Op op,
+                                                                              T* partial) {
+  __shared__ T s[kReduceBlock];
+  const T mine = reduce_this_blocks_share(n, f, init, op, s);
+  if (threadIdx.x == 0) partial[blockIdx.x] = mine;
+}
+template <class T, class Op, class E>
 static __global__ void __launch_bounds__(kReduceBlock) reduce_final_kernel(int m, const T* partial, T init, Op op,
-                                                                           T* out) {
+                                                                           T* out, E epilogue) {
   __shared__ T s[kReduceBlock];
   T acc = init;
   for (int i = threadIdx.x; i < m; i += kReduceBlock) acc = op(acc, partial[i]);
   s[threadIdx.x] = acc;
   __syncthreads();
   reduce_block_in_shared(s, op);
-  if (threadIdx.x == 0) *out = s[0];
+  if (threadIdx.x == 0) {
+    *out = s[0];
+    epilogue(0);
+  }
+}
+template <class T, class F, class Op, class E>
+static __global__ void __launch_bounds__(kReduceBlock) reduce_one_pass_kernel(index_t n, F f, T init, Op op,
+                                                                              T* partial, T* out, E epilogue) {
+  __shared__ T s[kReduceBlock];
+  __shared__ bool last;
+  const T mine = reduce_this_blocks_share(n, f, init, op, s);
+  if (threadIdx.x == 0) {
+    partial[blockIdx.x] = mine;
+    __threadfence();  // the partial is visible device-wide before the ticket says so
+    last = atomicAdd(&reduce_ticket, 1u) == gridDim.x - 1;
+  }
+  __syncthreads();
+  if (!last) return;
+  // The final reduction of reduce_final_kernel, in the same order (the same bits).
+  T acc = init;
+  for (int i = threadIdx.x; i < static_cast<int>(gridDim.x); i += kReduceBlock) acc = op(acc, load_from_l2(partial + i));
+  __syncthreads();  // every thread has read s[0] above before s is reused
+  s[threadIdx.x] = acc;
+  __syncthreads();
+  reduce_block_in_shared(s, op);
+  if (threadIdx.x == 0) {
+    *out = s[0];
+    reduce_ticket = 0;
+    epilogue(0);
+  }
+}
+template <class E>
+static __global__ void epilogue_kernel(E epilogue) {
+  epilogue(0);
 }
 /// Whether the reductions use Thrust (GRANSPH_THRUST_REDUCE=1 in the environment: for A/B measurements) instead of
 /// the kernels above.
 bool thrust_reductions();
-/// Queues the reduction of f over [0, n) into *out (device memory). init must be an identity of op (it is
-/// combined once per thread).
-template <class T, class F, class Op>
-void own_reduce_into(index_t n, const F& f, T init, Op op, T* out) {
+/// Whether they use two kernels, partials then one block over them (GRANSPH_TWO_PASS_REDUCE=1: for A/B).
+bool two_pass_reductions();
+/// Queues the reduction of f over [0, n) into *out (device memory), then epilogue(0). init must be an identity of
+/// op (it is combined once per thread).
+template <class T, class F, class Op, class E = NoEpilogue>
+void own_reduce_into(index_t n, const F& f, T init, Op op, T* out, const E& epilogue = E{}) {
   const int blocks = reduce_blocks(n);
   auto& alloc = temp_allocator();
   T* partial = reinterpret_cast<T*>(alloc.allocate(static_cast<std::ptrdiff_t>(blocks * sizeof(T))));
-  reduce_partials_kernel<<<blocks, kReduceBlock>>>(n, f, init, op, partial);
-  reduce_final_kernel<<<1, kReduceBlock>>>(blocks, partial, init, op, out);
+  if (two_pass_reductions()) {
+    reduce_partials_kernel<<<blocks, kReduceBlock>>>(n, f, init, op, partial);
+    reduce_final_kernel<<<1, kReduceBlock>>>(blocks, partial, init, op, out, epilogue);
+  } else {
+    reduce_one_pass_kernel<<<blocks, kReduceBlock>>>(n, f, init, op, partial, out, epilogue);
+  }
   // Back to the pool at once: its next user is queued on the same (default) stream, after these kernels.
   alloc.deallocate(reinterpret_cast<char*>(partial), blocks * sizeof(T));
   check_launch("reduction");
@@ -164,13 +230,14 @@ T transform_reduce_index(index_t n, const F& f, T init, Op op) {
 /// As transform_reduce_index, but the result goes to `out`, a pointer into device memory (host memory on the CPU
 /// backend), and nothing is read back: on the GPU the call only queues the reduction, so a loop of dependent
 /// kernels (e.g. conjugate-gradient iterations whose scalars stay on the device) runs without host round trips.
-/// Same order of summation as transform_reduce_index on the CPU backend, hence the same bits.
-template <class T, class F, class Op>
-void transform_reduce_index_into(index_t n, const F& f, T init, Op op, T* out) {
+/// Same order of summation as transform_reduce_index on the CPU backend, hence the same bits. `epilogue` (NoEpilogue
+/// above) runs once after the result is written, on the device in the same kernel.
+template <class T, class F, class Op, class E = NoEpilogue>
+void transform_reduce_index_into(index_t n, const F& f, T init, Op op, T* out, const E& epilogue = E{}) {
   profile::Scope prof("reduce_into");
 #if defined(GRANSPH_BACKEND_CUDA)
   if (!detail::thrust_reductions()) {
-    detail::own_reduce_into(n, f, init, op, out);
+    detail::own_reduce_into(n, f, init, op, out, epilogue);
     return;
   }
   auto in = thrust::make_transform_iterator(thrust::counting_iterator<index_t>(0), f);
@@ -184,9 +251,14 @@ void transform_reduce_index_into(index_t n, const F& f, T init, Op op, T* out) {
   alloc.deallocate(tmp, bytes);
   cuda_check(err, "cub::DeviceReduce::Reduce");
   detail::check_launch("transform_reduce_index_into");
+  if constexpr (!std::is_same_v<E, NoEpilogue>) {
+    detail::epilogue_kernel<<<1, 1>>>(epilogue);
+    detail::check_launch("reduction epilogue");
+  }
 #else
   *out = thrust::transform_reduce(exec_policy(), thrust::counting_iterator<index_t>(0),
                                   thrust::counting_iterator<index_t>(n), f, init, op);
+  epilogue(0);
 #endif
 }
 

@@ -437,10 +437,10 @@ class FluidSolver {
     }
     profile::Scope prof("stage:dt");
     if (num_.dt_on_device) {
-      transform_reduce_index_into(n_, DtMaxima{store_.view()}, Maxima<2>::filled(0), MaxOf<2>(), record_.dt_maxima());
-      parallel_for("choose_dt", 1,
-                   ChooseStepOnDevice<2>{record_.data(), num_.dt_rule(), double(model_.h), double(model_.eos.c0),
-                                         double(model_.nu)});
+      // The choice runs in the reduction's last block (its epilogue): no launch of its own.
+      transform_reduce_index_into(n_, DtMaxima{store_.view()}, Maxima<2>::filled(0), MaxOf<2>(), record_.dt_maxima(),
+                                  ChooseStepOnDevice<2>{record_.data(), num_.dt_rule(), double(model_.h),
+                                                        double(model_.eos.c0), double(model_.nu)});
       dt_on_device_ = true;
       return;
     }

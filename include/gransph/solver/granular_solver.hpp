@@ -603,10 +603,10 @@ class GranularSolver {
     profile::Scope prof("stage:dt");
     const DtMaxima maxima{store_.view(), view(), m_.rho_s, m_.implicit_fluid_viscosity};
     if (num_.dt_on_device && !(kTwoPhase && (m_.implicit_viscosity || m_.implicit_fluid_viscosity))) {
-      transform_reduce_index_into(n_, maxima, Maxima<4>::filled(0), MaxOf<4>(), record_.dt_maxima());
-      parallel_for("choose_dt", 1,
-                   ChooseStepOnDevice<4>{record_.data(), num_.dt_rule(), double(m_.h),
-                                         kTwoPhase ? double(m_.eos.c0) : 0.0, 0.0});
+      // The choice runs in the reduction's last block (its epilogue): no launch of its own.
+      transform_reduce_index_into(n_, maxima, Maxima<4>::filled(0), MaxOf<4>(), record_.dt_maxima(),
+                                  ChooseStepOnDevice<4>{record_.data(), num_.dt_rule(), double(m_.h),
+                                                        kTwoPhase ? double(m_.eos.c0) : 0.0, 0.0});
       dt_on_device_ = true;
       return;
     }
