@@ -21,6 +21,9 @@ namespace gransph::kernels {
 /// Wall neighbours enter with their extrapolated pressure/density and, in the viscous term, the ghost velocity.
 template <int D>
 struct FluidRates {
+  /// 64 registers (from 80), 50 % occupancy: SPHERIC's pass 3.12 -> 2.58 ms, the 2D dam break's 92 -> 87 us on the
+  /// H100, despite a few spills (docs/performance.md, session 13; the two-phase passes lost with the same cap).
+  static constexpr int kMinBlocksPerSM = 8;
   ParticleView<D> p;
   CellGrid<D, real> grid;
   const index_t* cell_start;

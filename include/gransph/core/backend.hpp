@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "gransph/core/config.hpp"
 #include "gransph/core/lanes.hpp"
@@ -43,25 +44,29 @@ inline void cuda_check(cudaError_t err, const char* what) {
 namespace detail {
 /// Threads per block of every launch.
 constexpr int kBlock = 128;
-// GRANSPH_CUDA_MIN_BLOCKS > 0 (CMake cache): each kernel must fit that many blocks per SM, which caps its registers
-// at 65536 / (kBlock x that); more resident warps hide more latency, but a cap too low spills to local memory.
+// A functor may ask for kMinBlocksPerSM resident blocks (`static constexpr int kMinBlocksPerSM = 8;`): its kernel
+// then carries __launch_bounds__(kBlock, that), which caps its registers at 65536 / (kBlock x that). More resident
+// warps hide more latency where a pass is latency-bound, but a cap too low spills to local memory: measured per pass
+// (docs/performance.md, session 13). GRANSPH_CUDA_MIN_BLOCKS > 0 (CMake cache) applies a cap to every kernel whose
+// functor names none, for experiments.
 #if defined(GRANSPH_CUDA_MIN_BLOCKS) && GRANSPH_CUDA_MIN_BLOCKS > 0
-#define GRANSPH_LAUNCH_BOUNDS __launch_bounds__(::gransph::detail::kBlock, GRANSPH_CUDA_MIN_BLOCKS)
+constexpr int kDefaultMinBlocks = GRANSPH_CUDA_MIN_BLOCKS;
 #else
-#define GRANSPH_LAUNCH_BOUNDS
+constexpr int kDefaultMinBlocks = 0;
 #endif
-// Internal linkage (static): every translation unit gets its own instantiation, stub and registration. With external
-// linkage, a binary whose translation units instantiate the same kernel (e.g. two test files running the same
-// solver) ends up with one host stub registered by several device modules, which crashed on the H100.
+template <class F, class = void>
+struct min_blocks_of : std::integral_constant<int, kDefaultMinBlocks> {};
 template <class F>
-static __global__ void GRANSPH_LAUNCH_BOUNDS for_each_index_kernel(index_t n, F f) {
+struct min_blocks_of<F, std::void_t<decltype(F::kMinBlocksPerSM)>> : std::integral_constant<int, F::kMinBlocksPerSM> {};
+template <class F>
+__device__ __forceinline__ void for_each_index_body(index_t n, const F& f) {
   const index_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) f(i);
 }
 // Team launch: thread t works on particle t / L as lane t % L (teams never straddle a warp: L divides 32 and the
 // block size). A team is wholly in or out of range, so its lanes reach the shuffles together.
 template <class F>
-static __global__ void GRANSPH_LAUNCH_BOUNDS for_each_index_lanes_kernel(index_t n, int L, F f) {
+__device__ __forceinline__ void for_each_index_lanes_body(index_t n, int L, const F& f) {
   const unsigned long long t = static_cast<unsigned long long>(blockIdx.x) * blockDim.x + threadIdx.x;
   const unsigned long long i = t / static_cast<unsigned>(L);
   if (i >= n) return;
@@ -71,6 +76,25 @@ static __global__ void GRANSPH_LAUNCH_BOUNDS for_each_index_lanes_kernel(index_t
   const unsigned base = (threadIdx.x & 31u) & ~static_cast<unsigned>(L - 1);
   lanes.mask = L == 32 ? 0xffffffffu : (((1u << L) - 1u) << base);
   f(static_cast<index_t>(i), lanes);
+}
+// Internal linkage (static): every translation unit gets its own instantiation, stub and registration. With external
+// linkage, a binary whose translation units instantiate the same kernel (e.g. two test files running the same
+// solver) ends up with one host stub registered by several device modules, which crashed on the H100.
+template <class F>
+static __global__ void for_each_index_kernel(index_t n, F f) {
+  for_each_index_body(n, f);
+}
+template <int MinBlocks, class F>
+static __global__ void __launch_bounds__(kBlock, MinBlocks) for_each_index_kernel_bounded(index_t n, F f) {
+  for_each_index_body(n, f);
+}
+template <class F>
+static __global__ void for_each_index_lanes_kernel(index_t n, int L, F f) {
+  for_each_index_lanes_body(n, L, f);
+}
+template <int MinBlocks, class F>
+static __global__ void __launch_bounds__(kBlock, MinBlocks) for_each_index_lanes_kernel_bounded(index_t n, int L, F f) {
+  for_each_index_lanes_body(n, L, f);
 }
 /// When set (GRANSPH_SYNC_LAUNCHES=1 in the environment), every launch is followed by a synchronisation so an
 /// asynchronous fault is reported against the kernel that caused it.
@@ -94,7 +118,10 @@ void parallel_for(const char* name, index_t n, const F& f) {
 #if defined(GRANSPH_BACKEND_CUDA)
   constexpr int block = detail::kBlock;
   const unsigned grid = (n + block - 1) / block;
-  detail::for_each_index_kernel<<<grid, block>>>(n, f);
+  if constexpr (detail::min_blocks_of<F>::value > 0)
+    detail::for_each_index_kernel_bounded<detail::min_blocks_of<F>::value><<<grid, block>>>(n, f);
+  else
+    detail::for_each_index_kernel<<<grid, block>>>(n, f);
   detail::check_launch(name);
 #else
   (void)name;
@@ -117,7 +144,10 @@ void parallel_for_lanes(const char* name, index_t n, int lanes, const F& f) {
   constexpr int block = detail::kBlock;
   const unsigned long long threads = static_cast<unsigned long long>(n) * static_cast<unsigned>(lanes);
   const unsigned grid = static_cast<unsigned>((threads + block - 1) / block);
-  detail::for_each_index_lanes_kernel<<<grid, block>>>(n, lanes, f);
+  if constexpr (detail::min_blocks_of<F>::value > 0)
+    detail::for_each_index_lanes_kernel_bounded<detail::min_blocks_of<F>::value><<<grid, block>>>(n, lanes, f);
+  else
+    detail::for_each_index_lanes_kernel<<<grid, block>>>(n, lanes, f);
   detail::check_launch(name);
 #else
   (void)lanes;
