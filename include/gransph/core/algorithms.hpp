@@ -101,12 +101,13 @@ static __global__ void __launch_bounds__(kReduceBlock) reduce_partials_kernel(in
   const T mine = reduce_this_blocks_share(n, f, init, op, s);
   if (threadIdx.x == 0) partial[blockIdx.x] = mine;
 }
+/// The block's final step, shared by both forms: the m partials combined in a fixed order (thread i takes i,
+/// i + kReduceBlock, ..., then the tree in shared memory), written to *out by thread 0, which then runs the
+/// epilogue. The partials are read from L2: in the one-pass form other blocks of the running kernel wrote them.
 template <class T, class Op, class E>
-static __global__ void __launch_bounds__(kReduceBlock) reduce_final_kernel(int m, const T* partial, T init, Op op,
-                                                                           T* out, E epilogue) {
-  __shared__ T s[kReduceBlock];
+__device__ void combine_partials(int m, const T* partial, T init, Op op, T* s, T* out, const E& epilogue) {
   T acc = init;
-  for (int i = threadIdx.x; i < m; i += kReduceBlock) acc = op(acc, partial[i]);
+  for (int i = threadIdx.x; i < m; i += kReduceBlock) acc = op(acc, load_from_l2(partial + i));
   s[threadIdx.x] = acc;
   __syncthreads();
   reduce_block_in_shared(s, op);
@@ -114,6 +115,12 @@ static __global__ void __launch_bounds__(kReduceBlock) reduce_final_kernel(int m
     *out = s[0];
     epilogue(0);
   }
+}
+template <class T, class Op, class E>
+static __global__ void __launch_bounds__(kReduceBlock) reduce_final_kernel(int m, const T* partial, T init, Op op,
+                                                                           T* out, E epilogue) {
+  __shared__ T s[kReduceBlock];
+  combine_partials(m, partial, init, op, s, out, epilogue);
 }
 template <class T, class F, class Op, class E>
 static __global__ void __launch_bounds__(kReduceBlock) reduce_one_pass_kernel(index_t n, F f, T init, Op op,
@@ -126,20 +133,10 @@ static __global__ void __launch_bounds__(kReduceBlock) reduce_one_pass_kernel(in
     __threadfence();  // the partial is visible device-wide before the ticket says so
     last = atomicAdd(&reduce_ticket, 1u) == gridDim.x - 1;
   }
-  __syncthreads();
+  __syncthreads();  // also: every thread has read s[0] above before combine_partials reuses s
   if (!last) return;
-  // The final reduction of reduce_final_kernel, in the same order (the same bits).
-  T acc = init;
-  for (int i = threadIdx.x; i < static_cast<int>(gridDim.x); i += kReduceBlock) acc = op(acc, load_from_l2(partial + i));
-  __syncthreads();  // every thread has read s[0] above before s is reused
-  s[threadIdx.x] = acc;
-  __syncthreads();
-  reduce_block_in_shared(s, op);
-  if (threadIdx.x == 0) {
-    *out = s[0];
-    reduce_ticket = 0;
-    epilogue(0);
-  }
+  if (threadIdx.x == 0) reduce_ticket = 0;  // every block has taken its ticket; the next reduction starts after
+  combine_partials(static_cast<int>(gridDim.x), partial, init, op, s, out, epilogue);
 }
 template <class E>
 static __global__ void epilogue_kernel(E epilogue) {
