@@ -24,6 +24,24 @@ struct Case {
   bool rows = false;  ///< row ranges (sph.row_ranges)
 };
 
+/// A particle set on the device with ids 0..n-1, as the solvers hand it to the search.
+template <int D>
+struct DeviceSet {
+  index_t n;
+  DeviceBuffer<Vec<D, real>> pos;
+  DeviceBuffer<std::uint8_t> type;
+  DeviceBuffer<index_t> id;
+  DeviceSet(const std::vector<Vec<D, real>>& p, const std::vector<std::uint8_t>& t) : n(static_cast<index_t>(p.size())) {
+    std::vector<index_t> ids(n);
+    for (index_t i = 0; i < n; ++i) ids[i] = i;
+    pos.upload(p);
+    type.upload(t);
+    id.upload(ids);
+  }
+  /// Sorts the set into `ns` (configured with its grid).
+  void build(NeighbourSearch<D>& ns) const { ns.build(pos.data(), type.data(), id.data(), n); }
+};
+
 template <int D>
 Case<D> make_case(unsigned seed, unsigned periodic, int n_random, int reach = 1) {
   Case<D> c;
@@ -79,25 +97,16 @@ void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0, bo
   const index_t n = static_cast<index_t>(c.pos.size());
   const auto grid = make_cell_grid<D, real>(c.lo, c.hi, c.periodic, real(c.support * (1 + skin)), c.reach, c.rows);
   std::vector<std::uint8_t> type(n);
-  std::vector<index_t> id(n);
-  for (index_t i = 0; i < n; ++i) {
-    type[i] = static_cast<std::uint8_t>(i % 2);
-    id[i] = i;
-  }
-  DeviceBuffer<Vec<D, real>> dpos;
-  dpos.upload(c.pos);
-  DeviceBuffer<std::uint8_t> dtype;
-  dtype.upload(type);
-  DeviceBuffer<index_t> did;
-  did.upload(id);
+  for (index_t i = 0; i < n; ++i) type[i] = static_cast<std::uint8_t>(i % 2);
+  DeviceSet<D> set(c.pos, type);
 
   NeighbourSearch<D> ns;
   ns.configure(grid);
-  ns.build(dpos.data(), dtype.data(), did.data(), n);
+  set.build(ns);
   NeighbourList<D> nl;
   if (list) {  // from the sorted reference positions, as NeighbourMaintenance::rebuild
     DeviceBuffer<Vec<D, real>> ref(n);
-    gather(ns.permutation(), dpos.data(), ref.data(), n);
+    gather(ns.permutation(), set.pos.data(), ref.data(), n);
     nl.build(grid, ns.cell_start(), ns.cell_end(), ref.data(), n, real(c.support * (1 + skin)));
     EXPECT_GE(nl.capacity(), nl.longest());
     EXPECT_GT(nl.longest(), index_t(1));
@@ -120,14 +129,14 @@ void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0, bo
       for (int a = 0; a < D; ++a) x[a] = real(x[a] + r * d[a]);
       c.pos[i] = grid.wrap(x);
     }
-    dpos.upload(c.pos);  // moved, in the original order: the lists are not rebuilt
+    set.pos.upload(c.pos);  // moved, in the original order: the lists are not rebuilt
   }
 
   // Reorder positions and ids as the solver does.
   DeviceBuffer<Vec<D, real>> spos(n);
   DeviceBuffer<index_t> sid(n);
-  gather(ns.permutation(), dpos.data(), spos.data(), n);
-  gather(ns.permutation(), did.data(), sid.data(), n);
+  gather(ns.permutation(), set.pos.data(), spos.data(), n);
+  gather(ns.permutation(), set.id.data(), sid.data(), n);
 
   // Collect neighbour lists (as original ids) with the production loop, on the backend.
   const index_t max_nb = n;
@@ -234,19 +243,12 @@ void check_list_rows(unsigned seed) {
   }
   const index_t n = static_cast<index_t>(c.pos.size());
   const auto grid = make_cell_grid<D, real>(c.lo, c.hi, 0u, c.support, 1);
-  std::vector<std::uint8_t> type(n, 0);
-  std::vector<index_t> id(n);
-  for (index_t i = 0; i < n; ++i) id[i] = i;
-  DeviceBuffer<Vec<D, real>> dpos, spos(n);
-  dpos.upload(c.pos);
-  DeviceBuffer<std::uint8_t> dtype;
-  dtype.upload(type);
-  DeviceBuffer<index_t> did;
-  did.upload(id);
+  DeviceSet<D> set(c.pos, std::vector<std::uint8_t>(n, 0));
+  DeviceBuffer<Vec<D, real>> spos(n);
   NeighbourSearch<D> ns;
   ns.configure(grid);
-  ns.build(dpos.data(), dtype.data(), did.data(), n);
-  gather(ns.permutation(), dpos.data(), spos.data(), n);
+  set.build(ns);
+  gather(ns.permutation(), set.pos.data(), spos.data(), n);
   NeighbourList<D> nl;
   nl.build(grid, ns.cell_start(), ns.cell_end(), spos.data(), n, c.support);
   EXPECT_EQ(nl.capacity() % detail::kListChunk, 0u) << "rows must be whole chunks";
@@ -363,23 +365,15 @@ TEST(NeighbourSearch, SortIsDeterministic) {
   auto c = make_case<2>(9, 1u, 500);
   const index_t n = static_cast<index_t>(c.pos.size());
   const auto grid = make_cell_grid<2, real>(c.lo, c.hi, c.periodic, c.support);
-  std::vector<std::uint8_t> type(n, 0);
-  std::vector<index_t> id(n);
-  for (index_t i = 0; i < n; ++i) id[i] = i;
-  DeviceBuffer<Vec<2, real>> dpos;
-  dpos.upload(c.pos);
-  DeviceBuffer<std::uint8_t> dtype;
-  dtype.upload(type);
-  DeviceBuffer<index_t> did;
-  did.upload(id);
+  DeviceSet<2> set(c.pos, std::vector<std::uint8_t>(n, 0));
   NeighbourSearch<2> a, b;
   a.configure(grid);
   b.configure(grid);
-  a.build(dpos.data(), dtype.data(), did.data(), n);
-  b.build(dpos.data(), dtype.data(), did.data(), n);
+  set.build(a);
+  set.build(b);
   DeviceBuffer<index_t> pa(n), pb(n);
-  gather(a.permutation(), did.data(), pa.data(), n);
-  gather(b.permutation(), did.data(), pb.data(), n);
+  gather(a.permutation(), set.id.data(), pa.data(), n);
+  gather(b.permutation(), set.id.data(), pb.data(), n);
   EXPECT_EQ(pa.download(), pb.download());
 }
 
