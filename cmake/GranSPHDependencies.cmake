@@ -51,8 +51,9 @@ if(GRANSPH_BACKEND STREQUAL "cuda")
   set(CMAKE_CUDA_STANDARD_REQUIRED ON)
   find_package(CUDAToolkit REQUIRED)
   target_compile_definitions(gransph_deps INTERFACE GRANSPH_BACKEND_CUDA=1)
-  # Blocks of 128 threads that every kernel must fit on one SM (0: no bound, the compiler picks the registers);
-  # 8 caps a kernel at 64 registers (docs/performance.md, session 13).
+  # Blocks of 128 threads per SM that a kernel must fit when its functor names no kMinBlocksPerSM (backend.hpp);
+  # 0: no bound, the compiler picks the registers; 8 caps at 64 registers. For experiments (docs/performance.md,
+  # session 13: a global 8 cost the 3D two-phase rates pass 27 %).
   set(GRANSPH_CUDA_MIN_BLOCKS "0" CACHE STRING "CUDA __launch_bounds__ minimum blocks per SM (0: none)")
   target_compile_definitions(gransph_deps INTERFACE GRANSPH_CUDA_MIN_BLOCKS=${GRANSPH_CUDA_MIN_BLOCKS})
   target_link_libraries(gransph_deps INTERFACE CUDA::cudart)
