@@ -19,7 +19,10 @@ namespace gransph::kernels {
 ///                - sum_b m_b Pi_ab grad_a W_ab                                               [Monaghan 1992]
 ///                + g + f
 /// Wall neighbours enter with their extrapolated pressure/density and, in the viscous term, the ghost velocity.
-template <int D>
+/// With kSplit (the leapfrog, verlet_integrate.cuh) the dissipative terms (delta-SPH, laminar and artificial
+/// viscosity) go to acc_diss/drho_diss and acc/drho keep the conservative rest; without it everything is summed
+/// into acc/drho in the same order as always (the same bits).
+template <int D, bool kSplit = false>
 struct FluidRates {
   /// 64 registers (from 80), 50 % occupancy: SPHERIC's pass 3.12 -> 2.58 ms, the 2D dam break's 92 -> 87 us on the
   /// H100, despite a few spills (docs/performance.md, session 13; the two-phase passes lost with the same cap).
@@ -31,6 +34,8 @@ struct FluidRates {
   FluidModel<D> m;
   const FluidPairState<D>* pair = nullptr;  ///< packed neighbour records (EosPressure, AdamiWallState), or null
   NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
+  Vec<D, real>* acc_diss = nullptr;  ///< kSplit: the dissipative acceleration
+  real* drho_diss = nullptr;         ///< kSplit: the dissipative density rate
 
   /// A team of lanes (lanes.hpp) shares the neighbour sums of particle a.
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
@@ -47,6 +52,11 @@ struct FluidRates {
     const real inv_c02 = real(1) / (c0 * c0);
     real drho = 0;
     Vec<D, real> acc = Vec<D, real>::zero();
+    // The dissipative sums: separate accumulators with kSplit, else the same ones (so the order is unchanged).
+    [[maybe_unused]] real drho_split = 0;
+    [[maybe_unused]] Vec<D, real> acc_split = Vec<D, real>::zero();
+    real& drho_d = kSplit ? drho_split : drho;
+    Vec<D, real>& acc_d = kSplit ? acc_split : acc;
     if (wall_a) {
       // Dynamic boundary particles solve continuity with their fluid neighbours; Adami walls need no rates.
       if (m.wall_model == WallModel::dynamic) {
@@ -59,6 +69,10 @@ struct FluidRates {
       }
       p.drho[a] = drho;
       p.acc[a] = acc;
+      if constexpr (kSplit) {
+        drho_diss[a] = real(0);
+        acc_diss[a] = Vec<D, real>::zero();
+      }
       return;
     }
     const real pa_rho2 = pa / (rhoa * rhoa);
@@ -79,7 +93,7 @@ struct FluidRates {
       if (!wall_b && m.delta > real(0)) {
         real drho_ab = rhoa - rhob;
         if (m.delta_hydrostatic) drho_ab -= rho0 * dot(m.gravity, r) * inv_c02;
-        drho += m.delta * m.h * c0 * nb.vol * real(2) * drho_ab * F;  // nb.vol = mb / rhob
+        drho_d += m.delta * m.h * c0 * nb.vol * real(2) * drho_ab * F;  // nb.vol = mb / rhob
       }
       // Pressure.
       acc -= gw * (mb * (pa_rho2 + nb.p_rho2));  // nb.p_rho2 = pb / (rhob rhob)
@@ -87,7 +101,7 @@ struct FluidRates {
       const Vec<D, real> vab = va - vb_visc;
       if (m.nu > real(0)) {
         const real mub = rhob * m.nu;
-        acc += vab * (mb * (mua + mub) * F / (rhoa * rhob));
+        acc_d += vab * (mb * (mua + mub) * F / (rhoa * rhob));
       }
       // Artificial viscosity (Monaghan 1992), on approaching pairs only.
       if (m.alpha_av > real(0)) {
@@ -95,7 +109,7 @@ struct FluidRates {
         if (vr < real(0)) {
           const real mu_ab = m.h * vr / (r2 + m.eta2);
           const real pi_ab = -m.alpha_av * c0 * mu_ab / (real(0.5) * (rhoa + rhob));
-          acc -= gw * (mb * pi_ab);
+          acc_d -= gw * (mb * pi_ab);
         }
       }
     });
@@ -105,6 +119,10 @@ struct FluidRates {
     acc += m.body_force;
     p.drho[a] = drho;
     p.acc[a] = acc;
+    if constexpr (kSplit) {
+      drho_diss[a] = lane_sum(L, drho_split);
+      acc_diss[a] = lane_sum(L, acc_split);
+    }
   }
 };
 

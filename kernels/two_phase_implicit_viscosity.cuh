@@ -9,6 +9,7 @@
 /// enter with their current velocities, as known values on the right-hand side.
 #pragma once
 
+#include "integrate.cuh"
 #include "two_phase_closures.cuh"
 #include "gransph/core/maxima.hpp"
 
@@ -79,6 +80,18 @@ struct ImplicitViscosityView {
   index_t n;
 };
 
+/// The drag solved in the solid solve (GranularModel::implicit_drag_coupling): eliminating u_f' from the fluid's
+/// implicit drag, rt u_f' = rt u_f* - dt beta (u_f' - u_s'), turns the grains' drag dt V beta / phi (u_f' - u_s') into
+/// kappa (u_f* - u_s') with kappa = dt V beta rt / (phi (rt + dt beta)) in the solve's units (weight rho_s V): kappa
+/// on the diagonal and kappa u_f* on the right-hand side (still symmetric positive definite). rt = rho~, V = m/rho~.
+template <int D>
+GRANSPH_INLINE real drag_solve_coefficient(const ParticleView<D>& p, const GranularView<D>& g, real beta, real dt,
+                                           index_t a) {
+  const real rt = p.rho[a];
+  const real dtb = dt * beta;
+  return dtb * (p.mass[a] / rt) * rt / (g.phi_s[a] * (rt + dtb));
+}
+
 /// Assembles the diagonal and the right-hand side from the explicit-step velocity u* (p.vel or p.vel_s).
 template <bool Fluid, int D>
 struct ImplicitViscositySetup {
@@ -91,6 +104,7 @@ struct ImplicitViscositySetup {
   GranularModel<D> m;
   real dt;
   NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
+  const real* drag_beta = nullptr;  ///< solid solve with the drag in it (drag_solve_coefficient), or null
   GRANSPH_HD void operator()(index_t a) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
     if (!implicit_unknown<Fluid>(p, g, m, a)) {
@@ -126,9 +140,36 @@ struct ImplicitViscositySetup {
                            ++stored;
                          }
                        });
+    if (!Fluid && drag_beta) {
+      const real kappa = drag_solve_coefficient(p, g, drag_beta[a], dt, a);
+      diag += kappa;
+      rhs += p.vel[a] * kappa;
+    }
     w.diag[a] = diag;
     w.rhs[a] = rhs;
     if (w.capacity > 0) w.ell_count[a] = stored;
+  }
+};
+
+/// After the solid solve with the drag in it: u_f' = (rt u_f* + dt beta u_s') / (rt + dt beta), the fluid's side of
+/// the implicit drag (so the mixture momentum exchanged by the drag balances, to the solve's tolerance), and the
+/// position's trapezoid, which the corrector took with u_f*, moved to u_f': x += dt/2 (u_f' - u_f*).
+template <int D>
+struct ImplicitDragFinish {
+  ParticleView<D> p;
+  GranularView<D> g;
+  GranularModel<D> m;
+  CellGrid<D, real> grid;
+  const real* drag_beta;
+  real dt;
+  GRANSPH_HD void operator()(index_t a) const {
+    if (!implicit_unknown<false>(p, g, m, a)) return;
+    const real rt = p.rho[a];
+    const real dtb = dt * drag_beta[a];
+    const Vec<D, real> uf_star = p.vel[a];
+    const Vec<D, real> uf = (uf_star * rt + p.vel_s[a] * dtb) * (real(1) / (rt + dtb));
+    p.vel[a] = uf;
+    p.pos[a] = grid.wrap(compensated_add(p.pos[a], (uf - uf_star) * (real(0.5) * dt), p.pos_carry[a]));
   }
 };
 

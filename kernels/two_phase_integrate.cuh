@@ -25,6 +25,9 @@ struct GranularStage {
   GranularModel<D> m;
   StageDt step;  ///< this stage's step (dt/2 for the predictor, dt for the corrector)
   int stage;     ///< 0 predictor (also saves the start state), 1 corrector
+  /// Non-null (corrector with the drag solved in the implicit solid viscosity, GranularModel::implicit_drag_coupling):
+  /// the drag is not applied here; its beta is stored for ImplicitViscositySetup and ImplicitDragFinish.
+  real* drag_beta = nullptr;
   GRANSPH_HD void operator()(index_t a) const {
     if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
     const real dt = step.value();
@@ -54,9 +57,14 @@ struct GranularStage {
         // Lagged slip: beta from the current (stage-start) velocities.
         const real slip = norm(p.vel_s[a] - p.vel[a]);
         const real beta = closures::gidaspow_beta(phi, slip, g.rho_f[a], m.nu_f, m.d_s);
-        closures::implicit_drag_update(p.rho[a], phi * m.rho_s, beta, dt, uf, us, uf, us);
+        if (drag_beta) {
+          drag_beta[a] = beta;
+        } else {
+          closures::implicit_drag_update(p.rho[a], phi * m.rho_s, beta, dt, uf, us, uf, us);
+        }
       } else {
         us = uf;
+        if (drag_beta) drag_beta[a] = real(0);
       }
       p.vel_s[a] = us;
       // No floor at 0: the pair flux is antisymmetric, and clamping a particle that the flux drives below zero

@@ -57,6 +57,10 @@ void declare_granular_parameters(ParamSet& p, const GranularMaterial& d, bool wi
                "solid viscosity: explicit (in the rates; dt <= 0.125 h^2 / nu_max) or implicit (backward Euler by "
                "conjugate gradients after each step; nu_s no longer limits dt, so rheology.nu_max may be large)",
                {"explicit", "implicit"});
+  p.add_bool("rheology.drag_in_solve", d.implicit_drag_coupling,
+             "with rheology.viscous_scheme = implicit: solve the corrector's drag together with the solid viscosity "
+             "(exact elimination into the solve's diagonal) instead of applying it before the solve, which lets a "
+             "deposit held by friction drive a spurious pore-water flow proportional to dt (see docs/stability.md)");
   p.add_real("rheology.implicit_tolerance", d.implicit_tolerance, "-",
              "implicit solid viscosity: relative residual at which the conjugate gradients stop", 1e-12, 0.1);
   p.add_int("rheology.implicit_max_iterations", d.implicit_max_iterations, "-",
@@ -109,6 +113,7 @@ GranularMaterial granular_material_from(const ParamSet& p, bool with_fluid) {
   m.nu_max = p.real("rheology.nu_max");
   m.pressure_iterations = static_cast<int>(p.integer("rheology.pressure_iterations"));
   m.implicit_viscosity = p.string("rheology.viscous_scheme") == "implicit";
+  m.implicit_drag_coupling = p.boolean("rheology.drag_in_solve");
   m.implicit_tolerance = p.real("rheology.implicit_tolerance");
   m.implicit_max_iterations = static_cast<int>(p.integer("rheology.implicit_max_iterations"));
   if (with_fluid) {

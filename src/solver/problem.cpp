@@ -20,6 +20,15 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
             "with time.fixed_dt: steps between evaluations of the adaptive limit, which is then only reported "
             "(dt_adaptive in the series); 1 = every step",
             1);
+  p.add_string("time.integrator", "midpoint",
+               "time integration: midpoint (predictor-corrector, two rates evaluations per step) or verlet (leapfrog "
+               "with the dissipative terms lagged one step: one evaluation per step; single-phase scenes only; see "
+               "docs/numerics.md)",
+               {"midpoint", "verlet"});
+  p.add_int("time.verlet_euler_interval", 40, "-",
+            "with time.integrator = verlet: a forward Euler step at every step number that is a multiple of this "
+            "(and at the start of a run without the leapfrog's earlier level), which re-couples its two parity chains",
+            1);
   p.add_real("time.dt_min", 1e-12, "s", "the run stops with an error if the adaptive dt falls below this", 0.0);
   p.add_real("sph.h_factor", default_h_factor, "-", "smoothing length h = h_factor * particle spacing (support 2h)", 0.5, 4.0);
   p.add_string("sph.kernel", "wendland", "smoothing kernel", {"wendland", "cubic"});
@@ -92,6 +101,8 @@ Numerics numerics_from(const ParamSet& p) {
   n.neighbour_list = p.boolean("sph.neighbour_list");
   n.wall_no_tension = p.boolean("wall.no_tension");
   n.fixed_dt_check_interval = static_cast<int>(p.integer("time.fixed_dt_check_interval"));
+  n.integrator = p.string("time.integrator") == "verlet" ? TimeIntegrator::verlet : TimeIntegrator::midpoint;
+  n.verlet_euler_interval = static_cast<int>(p.integer("time.verlet_euler_interval"));
   n.lanes = static_cast<int>(p.integer("gpu.lanes"));
   n.wall_lanes = static_cast<int>(p.integer("gpu.wall_lanes"));
   const std::string wl = p.string("gpu.wall_list");

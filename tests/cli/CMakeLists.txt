@@ -20,6 +20,7 @@ set(GRANSPH_CLI_CASES
     max_steps
     sigterm_resume
     resume_equality
+    resume_equality_verlet
     resume_keeps_series
     resume_other_parameters
     resume_changing

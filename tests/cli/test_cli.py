@@ -523,11 +523,18 @@ class CliCase(unittest.TestCase):
             self.check(float(h5_attr(out / "checkpoint.h5", "time")) >= t_end, "the checkpoint was not updated")
 
     def test_resume_equality(self):
+        self.expect_resume_equality(["--output.checkpoint_interval", "0"])
+
+    def test_resume_equality_verlet(self):
+        """The leapfrog (time.integrator verlet): its checkpoint keeps the earlier level and the lagged dissipative
+        rates, and its Euler steps follow the step count, so the resumed run is bit-identical too."""
+        self.expect_resume_equality(["--time.integrator", "verlet", "--output.checkpoint_interval", "0"])
+
+    def expect_resume_equality(self, extra):
         if h5py is None:
             print("SKIPPED: h5py is not importable; the frames cannot be compared")
             raise unittest.SkipTest("h5py")
-        common = ["--scene.dp", "0.05", "--time.fixed_dt", "2e-4", "--output.frame_interval", "0.05",
-                  "--output.checkpoint_interval", "0"]
+        common = ["--scene.dp", "0.05", "--time.fixed_dt", "2e-4", "--output.frame_interval", "0.05"] + extra
         a, b = self.cwd / "a", self.cwd / "b"
         r = self.run_bin("dam_break", *common, "--time.end", "0.1", "-o", a)
         self.check_rc(r, 0)

@@ -67,6 +67,62 @@ TEST(StaticBed, StaysStaticIn3D) {
   EXPECT_LT(std::fabs(r3.dphi), kSolidVolumeTol);
 }
 
+namespace {
+/// Mean x velocities of the bed's grain-bearing particles (phi_s > 0.3) after `t_end` s of the bed inclined by
+/// `degrees` (gravity tilted; the mean pressure gradient -rho_f g_x keeps the water hydrostatic, so only the grains'
+/// buoyant weight drives anything and friction holds it) with the implicit solid viscosity.
+struct InclinedBed {
+  double uf = 0, us = 0, dt = 0;
+};
+InclinedBed hold_inclined_bed(bool drag_in_solve, double degrees, double t_end) {
+  StaticBedConfig c;
+  c.material.implicit_viscosity = true;
+  c.material.nu_max = 10;
+  c.material.implicit_drag_coupling = drag_in_solve;
+  auto s = build_static_bed<2>(c);
+  const double th = degrees * 3.14159265358979323846 / 180;
+  s.model.gravity = Vec<2, real>{{real(c.g * std::sin(th)), real(-c.g * std::cos(th))}};
+  s.model.mean_pressure_gradient[0] = real(-c.material.rho_f * c.g * std::sin(th));
+  GranularSolver<Features<2, Phases::two_phase, false, true>> solver(s.particles, s.domain, s.model, Numerics{});
+  while (solver.time() < t_end) solver.step();
+  solver.refresh();
+  const auto h = solver.snapshot();
+  const auto phi = solver.solid_fraction();
+  InclinedBed r;
+  int n = 0;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    if (h.type[i] != 0 || !(phi[i] > 0.3)) continue;
+    r.uf += h.vel[i][0];
+    r.us += h.vel_s[i][0];
+    ++n;
+  }
+  r.uf /= n;
+  r.us /= n;
+  r.dt = solver.dt();
+  std::printf("inclined bed (%g deg), drag %s the implicit solve: %llu steps, dt %.3g s, bed mean u_f,x %.3g m/s, "
+              "u_s,x %.3g m/s\n", degrees, drag_in_solve ? "in" : "before", (unsigned long long)solver.steps(), r.dt,
+              r.uf, r.us);
+  return r;
+}
+}  // namespace
+
+// A bed held by friction on a 5 degree slope (far below the friction angle): with the drag applied before the
+// implicit solid viscosity (the scheme up to session 13), each step hands the water its share of the grains'
+// down-slope drive before friction stops the grains, so the pore water seeps down-slope through the grains at
+// ~ dt g' sin(theta) (the 6 mm deposit's spurious seepage, docs/stability.md). Solved together
+// (rheology.drag_in_solve, the default), the water moves with the grains: no seepage. (Both still creep together,
+// ~2e-5 m/s in these 0.05 s: the start from the unsheared lattice and the regularised law, not this coupling.)
+TEST(StaticBed, InclinedBedHeldByFrictionKeepsItsPoreWaterStill) {
+  const auto before = hold_inclined_bed(false, 5.0, 0.05);
+  const auto joint = hold_inclined_bed(true, 5.0, 0.05);
+  const double drive = joint.dt * 9.81 * std::sin(5.0 * 3.14159265358979323846 / 180) * (1 - 1000.0 / 2500.0);
+  const double seep_before = before.uf - before.us, seep_joint = joint.uf - joint.us;
+  std::printf("seepage u_f - u_s: %.3g m/s before, %.3g m/s in the solve; dt g' sin(theta) = %.3g m/s\n", seep_before,
+              seep_joint, drive);
+  EXPECT_GT(seep_before, 0.5 * drive);  // the splitting's seepage is there to be removed
+  EXPECT_LT(std::fabs(seep_joint), 0.05 * seep_before);
+}
+
 TEST(StaticBed, DilatancyOnStaysStaticAboveTheNoiseFloor) {
   StaticBedConfig c;
   c.material.c1K = 2.5;  // the loose column's values

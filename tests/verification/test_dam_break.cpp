@@ -116,3 +116,51 @@ TEST(DamBreak, DtOnDeviceGivesTheSameState) {
     EXPECT_EQ(a.dt_limit(), b.dt_limit());
   });
 }
+
+// The leapfrog (time.integrator = verlet) keeps its level n - 1 and the lagged dissipative rates through the sorts;
+// with it too, the dt chosen on the device and the packed records leave the surge the same to the bit.
+TEST(DamBreak, VerletDtOnDeviceAndPairRecordsGiveTheSameState) {
+  Numerics with, without;
+  with.integrator = without.integrator = TimeIntegrator::verlet;
+  with.dt_on_device = true;
+  without.dt_on_device = false;
+  without.pair_records = false;
+  expect_same_surge(with, without, [](auto& a, auto& b) {
+    EXPECT_TRUE(a.leapfrog());
+    EXPECT_EQ(a.time(), b.time());
+    EXPECT_GT(a.diagnostics().kinetic_energy, 1.0);
+  });
+}
+
+// One rates evaluation per step against two: the leapfrog's surge follows the midpoint scheme's (front within half a
+// particle spacing at 0.2, 0.4 and 0.6 s), conserves mass exactly and does not create energy, with both wall models.
+TEST(DamBreak, VerletFollowsTheMidpointSurge) {
+  for (WallModel wm : {WallModel::adami, WallModel::dynamic}) {
+    DamBreakConfig c;
+    c.dp = 0.05;
+    c.wall_model = wm;
+    auto s = build_dam_break(c);
+    Numerics verlet;
+    verlet.integrator = TimeIntegrator::verlet;
+    FluidSolver<FluidFeatures<2>> a(s.particles, s.domain, s.model, Numerics{});
+    FluidSolver<FluidFeatures<2>> b(s.particles, s.domain, s.model, verlet);
+    const double e0 = potential_energy(a.snapshot(), c.g), m0 = b.diagnostics().mass;
+    double max_energy_ratio = 0;
+    for (double t : {0.2, 0.4, 0.6}) {
+      while (a.time() < t) a.step();
+      while (b.time() < t) {
+        b.step();
+        if (b.steps() % 50 == 0)
+          max_energy_ratio =
+              std::max(max_energy_ratio, (potential_energy(b.snapshot(), c.g) + b.diagnostics().kinetic_energy) / e0);
+      }
+      const double fa = dam_break_front(a.snapshot(), c.dp), fb = dam_break_front(b.snapshot(), c.dp);
+      std::printf("%s walls, t = %.1f s: front %.4f m (midpoint, %llu steps), %.4f m (verlet, %llu steps)\n",
+                  wm == WallModel::adami ? "adami" : "dynamic", t, fa, static_cast<unsigned long long>(a.steps()), fb,
+                  static_cast<unsigned long long>(b.steps()));
+      EXPECT_NEAR(fb, fa, 0.5 * c.dp) << "t = " << t;  // measured: within 0.01 dp
+    }
+    EXPECT_NEAR(b.diagnostics().mass, m0, 1e-12 * m0);
+    EXPECT_LT(max_energy_ratio, 1.005);
+  }
+}

@@ -42,6 +42,18 @@ TEST(Hydrostatic, Tank3D) {
   settle_and_check<3>(c, 0.6);
 }
 
+// The one-evaluation leapfrog (time.integrator = verlet): the same bounds as the midpoint scheme, with Adami and with
+// dynamic walls (the CPU, float: L2(p) 0.0046 against 0.0044 at 3 s in the problem's default tank).
+TEST(Hydrostatic, Tank2DVerlet) {
+  HydrostaticConfig c;
+  c.particles_deep = 30;
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  settle_and_check<2>(c, 1.5, n);
+  c.wall_model = WallModel::dynamic;
+  settle_and_check<2>(c, 1.5, n);
+}
+
 TEST(Hydrostatic, Tank2DDynamicBoundaryParticles) {
   // The optional wall model: fixed particles that solve continuity and the EOS (Crespo et al. 2007).
   HydrostaticConfig c;
@@ -160,7 +172,8 @@ TEST(Hydrostatic, WallsAboveTheSurfaceDoNotPull) {
 // its density random-walks, and the spurious motion grew with the distance from the origin and as dt fell (before the
 // compensated updates, at 1 s: kinetic energy 8e-6 at the origin with dt 1e-4 s, 6e-3 J/m 2 m away with dt 1e-5 s).
 // With the Kahan carries (HostParticles::pos_carry, rho_carry) it is the same for any offset and step.
-TEST(Hydrostatic, SpuriousMotionIndependentOfOffsetAndTimeStep) {
+namespace {
+void expect_spurious_motion_independent_of_offset_and_step(TimeIntegrator integrator) {
   double ke[2] = {0, 0};
   const double shift[2] = {0.0, 2.0}, dts[2] = {1e-4, 1e-5};
   for (int k = 0; k < 2; ++k) {
@@ -172,6 +185,7 @@ TEST(Hydrostatic, SpuriousMotionIndependentOfOffsetAndTimeStep) {
     s.domain.hi[0] += real(shift[k]);
     Numerics n;
     n.fixed_dt = dts[k];
+    n.integrator = integrator;
     FluidSolver<FluidFeatures<2>> solver(s.particles, s.domain, s.model, n);
     while (solver.time() < 0.4) solver.step();
     ke[k] = solver.diagnostics().kinetic_energy;
@@ -180,4 +194,15 @@ TEST(Hydrostatic, SpuriousMotionIndependentOfOffsetAndTimeStep) {
   }
   EXPECT_LT(ke[1], 1.5 * ke[0]);
   EXPECT_GT(ke[1], ke[0] / 1.5);
+}
+}  // namespace
+
+TEST(Hydrostatic, SpuriousMotionIndependentOfOffsetAndTimeStep) {
+  expect_spurious_motion_independent_of_offset_and_step(TimeIntegrator::midpoint);
+}
+
+// The leapfrog keeps a Kahan carry per parity chain of rho (kernels/verlet_integrate.cuh) and one for the positions,
+// so its spurious motion does not grow with the offset or as dt falls either.
+TEST(Hydrostatic, SpuriousMotionIndependentOfOffsetAndTimeStepVerlet) {
+  expect_spurious_motion_independent_of_offset_and_step(TimeIntegrator::verlet);
 }

@@ -2,6 +2,9 @@
 """Where a settling run still moves (issue 7, item 5): reads every frame of a run (frames_*.h5) and writes, per
 frame, the largest fluid speed and where it is, the rms fluid speed, and the median and largest grain speed of the
 grain-bearing particles (phi_s above a threshold), with their displacement since the previous frame (matched by id).
+Also the directions: the mean fluid and grain velocity (x and vertical components) of the grain-bearing particles,
+and their mean displacement per second since the previous frame; the particles move with the fluid velocity, so a
+bed whose grains rest (u_s ~ 0) while u_f and the displacement point one way is carried by its pore water.
 
   validation/long_run/frame_speeds.py RUN_DIR [--phi 0.3] [--csv OUT.csv]
 """
@@ -35,7 +38,7 @@ def main() -> int:
         print(f"error: no frames_*.h5 in {a.run_dir}", file=sys.stderr)
         return 1
     out = Path(a.csv) if a.csv else Path(a.run_dir) / "frame_speeds.csv"
-    rows, prev = [], None
+    rows, prev, prev_t = [], None, float("nan")
     for fn in frames:
         t, dim, c = read_frame(fn)
         fluid = c["type"] == 0
@@ -47,17 +50,26 @@ def main() -> int:
         grains = fluid & (c["solid_fraction"] > a.phi)
         us = np.linalg.norm(c["solid_velocity"][grains], axis=1) if grains.any() else np.zeros(1)
         disp = float("nan")
+        mean_disp = [float("nan"), float("nan")]
         if prev is not None and grains.any():
             pos_prev = dict(zip(prev["id"][prev["type"] == 0], prev["position"][prev["type"] == 0]))
             ids = c["id"][grains]
-            d = [np.linalg.norm(c["position"][grains][i] - pos_prev[j]) for i, j in enumerate(ids) if j in pos_prev]
-            disp = float(np.median(d)) if d else float("nan")
+            dv = [c["position"][grains][i] - pos_prev[j] for i, j in enumerate(ids) if j in pos_prev]
+            disp = float(np.median([np.linalg.norm(d) for d in dv])) if dv else float("nan")
+            if dv and t > prev_t:
+                m = np.mean(dv, axis=0) / (t - prev_t)
+                mean_disp = [float(m[0]), float(m[vertical])]
+        ufg = c["velocity"][grains] if grains.any() else np.zeros((1, 3))
+        usg = c["solid_velocity"][grains] if grains.any() else np.zeros((1, 3))
         rows.append({"frame": Path(fn).stem, "time": t, "max_uf": float(uf[k]), "max_uf_x": float(xk[0]),
                      "max_uf_z": float(xk[vertical]),
                      "rms_uf": float(np.sqrt(np.mean(uf ** 2))), "grain_particles": int(grains.sum()),
                      "median_us": float(np.median(us)), "max_us": float(np.max(us)),
-                     "median_grain_displacement": disp})
-        prev = c
+                     "median_grain_displacement": disp,
+                     "grains_mean_uf_x": float(ufg[:, 0].mean()), "grains_mean_uf_z": float(ufg[:, vertical].mean()),
+                     "grains_mean_us_x": float(usg[:, 0].mean()), "grains_mean_us_z": float(usg[:, vertical].mean()),
+                     "grains_mean_drift_x": mean_disp[0], "grains_mean_drift_z": mean_disp[1]})
+        prev, prev_t = c, t
     with open(out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
@@ -65,7 +77,9 @@ def main() -> int:
     for r in rows:
         print(f"{r['frame']}  t={r['time']:.3f}  max|u_f|={r['max_uf']:.3e} at ({r['max_uf_x']:.4f}, "
               f"{r['max_uf_z']:.4f})  rms={r['rms_uf']:.2e}  grains: median {r['median_us']:.2e} max "
-              f"{r['max_us']:.2e} m/s, moved {r['median_grain_displacement']:.2e} m")
+              f"{r['max_us']:.2e} m/s, moved {r['median_grain_displacement']:.2e} m; means u_f "
+              f"({r['grains_mean_uf_x']:+.2e}, {r['grains_mean_uf_z']:+.2e}) u_s ({r['grains_mean_us_x']:+.2e}, "
+              f"{r['grains_mean_us_z']:+.2e}) drift ({r['grains_mean_drift_x']:+.2e}, {r['grains_mean_drift_z']:+.2e}) m/s")
     print(f"wrote {out}")
     return 0
 

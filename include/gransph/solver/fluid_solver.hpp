@@ -13,6 +13,7 @@
 #include "fluid_pressure.cuh"
 #include "fluid_rates.cuh"
 #include "integrate.cuh"
+#include "verlet_integrate.cuh"
 #include "gransph/core/algorithms.hpp"
 #include "gransph/core/maxima.hpp"
 #include "gransph/neighbours/neighbour_search.hpp"
@@ -26,8 +27,16 @@
 
 namespace gransph {
 
+/// The time integration scheme.
+enum class TimeIntegrator : int {
+  midpoint = 0,  ///< predictor-corrector (integrate.cuh): two rates evaluations per step
+  verlet = 1     ///< leapfrog with lagged dissipation (verlet_integrate.cuh): one evaluation; single-phase only
+};
+
 /// Time-step control and neighbour-search numerics.
 struct Numerics {
+  TimeIntegrator integrator = TimeIntegrator::midpoint;
+  int verlet_euler_interval = 40;  ///< verlet: a forward Euler step at every multiple of this step number
   double cfl_acoustic = 0.25;  ///< dt <= C h / (c0 + |u|max)
   double cfl_force = 0.25;     ///< dt <= C sqrt(h / |a|max)
   double cfl_viscous = 0.125;  ///< dt <= C h^2 / nu
@@ -181,6 +190,10 @@ class FluidSolver {
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
     if (num_.pair_records) pair_.resize(n_);  // written by every pressure update before a neighbour loop reads it
+    if (leapfrog()) {
+      if (num_.verlet_euler_interval < 1) throw std::invalid_argument("time.verlet_euler_interval must be >= 1");
+      leapfrog_has_prev_ = store_.enable_leapfrog(particles);
+    }
   }
 
   /// True when the neighbour loops read the packed records (numerics.pair_records).
@@ -189,6 +202,10 @@ class FluidSolver {
   /// Advances the state by one time step.
   void step() {
     if (nb_.due()) rebuild_neighbours();
+    if (leapfrog()) {
+      leapfrog_step();
+      return;
+    }
     compute_rates();
     choose_dt();
     const bool dyn = model_.wall_model == WallModel::dynamic;
@@ -208,6 +225,9 @@ class FluidSolver {
     }
     end_of_step();  // advances time and the step count
   }
+
+  /// True when the step is the one-evaluation leapfrog (Numerics::integrator = verlet).
+  bool leapfrog() const { return num_.integrator == TimeIntegrator::verlet; }
 
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
@@ -329,18 +349,20 @@ class FluidSolver {
   };
   struct MaxAcc2 {
     ParticleView<D> v;
+    const Vec<D, real>* acc_diss = nullptr;  ///< the leapfrog's dissipative part, added when given
     GRANSPH_HD double operator()(index_t i) const {
       if (v.type[i] != static_cast<std::uint8_t>(ParticleType::fluid)) return 0.0;
-      return double(norm2(v.acc[i]));
+      return double(norm2(acc_diss ? v.acc[i] + acc_diss[i] : v.acc[i]));
     }
   };
   /// {|u|^2, |a|^2} of the fluid particles, for the time step.
   struct DtMaxima {
     ParticleView<D> v;
+    const Vec<D, real>* acc_diss = nullptr;
     GRANSPH_HD Maxima<2> operator()(index_t i) const {
       Maxima<2> m;
       m.v[0] = MaxSpeed2{v}(i);
-      m.v[1] = MaxAcc2{v}(i);
+      m.v[1] = MaxAcc2{v, acc_diss}(i);
       return m;
     }
   };
@@ -422,9 +444,39 @@ class FluidSolver {
   void compute_rates() {
     profile::Scope prof("stage:rates");
     update_pressure();
+    if (leapfrog()) {  // the dissipative rates apart, for the leapfrog's lag
+      parallel_for_lanes("fluid_rates", n_, num_.lanes,
+                         kernels::FluidRates<D, true>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_,
+                                                      pair_.data(), nb_.list(), store_.acc_diss.data(),
+                                                      store_.drho_diss.data()});
+      return;
+    }
     parallel_for_lanes("fluid_rates", n_, num_.lanes,
                        kernels::FluidRates<D>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_,
                                               pair_.data(), nb_.list()});
+  }
+  /// One leapfrog step (kernels/verlet_integrate.cuh): one rates evaluation, then one update; a forward Euler
+  /// step at every step number that is a multiple of Numerics::verlet_euler_interval, and where there is no level
+  /// n - 1 (a fresh scene, or a checkpoint of a midpoint run). The schedule follows the step count, and checkpoints
+  /// keep level n - 1 (HostParticles::vel_prev ...), so a resumed run is bit-identical to the uninterrupted one.
+  void leapfrog_step() {
+    const double dt_prev = dt_;  // the last step's dt: choose_dt() overwrites dt_ on the host path
+    compute_rates();
+    choose_dt();
+    const bool euler = !leapfrog_has_prev_ || !(dt_prev > 0) ||
+                       steps_ % static_cast<std::uint64_t>(num_.verlet_euler_interval) == 0;
+    auto v = store_.view();
+    {
+      profile::Scope prof("stage:integrate");
+      parallel_for("verlet", n_,
+                   kernels::VerletStep<D>{v, store_.vel0.data(), store_.rho0.data(), store_.rho_carry_prev.data(),
+                                          store_.acc_diss.data(), store_.drho_diss.data(),
+                                          store_.acc_diss_prev.data(), store_.drho_diss_prev.data(), grid_,
+                                          stage_dt(1.0), real(dt_prev), euler,
+                                          model_.wall_model == WallModel::dynamic});
+    }
+    leapfrog_has_prev_ = true;
+    end_of_step();
   }
   /// The dt of this step: on the host (fixed dt between check steps, or Numerics::dt_on_device off), or left on the
   /// device in the step record (the stages read it there; end_of_step() reads it back).
@@ -438,13 +490,14 @@ class FluidSolver {
     profile::Scope prof("stage:dt");
     if (num_.dt_on_device) {
       // The choice runs in the reduction's last block (its epilogue): no launch of its own.
-      transform_reduce_index_into(n_, DtMaxima{store_.view()}, Maxima<2>::filled(0), MaxOf<2>(), record_.dt_maxima(),
+      transform_reduce_index_into(n_, DtMaxima{store_.view(), store_.acc_diss.data()}, Maxima<2>::filled(0), MaxOf<2>(), record_.dt_maxima(),
                                   ChooseStepOnDevice<2>{record_.data(), num_.dt_rule(), double(model_.h),
                                                         double(model_.eos.c0), double(model_.nu)});
       dt_on_device_ = true;
       return;
     }
-    const auto m = transform_reduce_index(n_, DtMaxima{store_.view()}, Maxima<2>::filled(0), MaxOf<2>());
+    const auto m = transform_reduce_index(n_, DtMaxima{store_.view(), store_.acc_diss.data()}, Maxima<2>::filled(0),
+                                          MaxOf<2>());
     const double vmax = std::sqrt(m.v[0]);
     const double amax = std::sqrt(m.v[1]);
     const auto c = choose_time_step(num_, model_.h, model_.eos.c0, vmax, amax, model_.nu, steps_, time_,
@@ -516,6 +569,7 @@ class FluidSolver {
   DtLimit limit_ = DtLimit::acoustic;
   StepRecordBuffer<2> record_;  // the step's dt and end-of-step reduction, on the device (Numerics::dt_on_device)
   bool dt_on_device_ = false;   // this step's dt is in record_, not yet in dt_
+  bool leapfrog_has_prev_ = false;  // the leapfrog's level n - 1 exists (else its next step is a forward Euler one)
 };
 
 }  // namespace gransph

@@ -33,6 +33,11 @@ struct GranularModel {
   /// instead of explicitly in the rates: nu_s then no longer limits dt, so nu_max can be large (two-phase only).
   bool implicit_viscosity;
   bool implicit_fluid_viscosity;  ///< the same for the fluid's viscous term (fluid.viscous_scheme = implicit)
+  /// With implicit_viscosity: the corrector's drag is solved together with the solid viscosity (its coupling
+  /// eliminated into the solve's diagonal, rheology.drag_in_solve), instead of before it. Applied before, the drag
+  /// has already handed the water its share of the grains' driving force when the frictional stress stops the
+  /// grains, so a deposit held by friction drives a pore-water flow proportional to dt (docs/stability.md).
+  bool implicit_drag_coupling;
   real implicit_tolerance;  ///< relative residual ||b - A u|| / ||b|| at which the conjugate gradients stop
   int implicit_max_iterations;
   // Fluid (two-phase scenes).

@@ -31,6 +31,7 @@ struct GranularMaterial {
   closures::FrictionReading reading = closures::FrictionReading::A;
   double S_floor = 1e-6, nu_max = 0.085;
   bool implicit_viscosity = false;        ///< rheology.viscous_scheme = implicit
+  bool implicit_drag_coupling = true;     ///< rheology.drag_in_solve (GranularModel::implicit_drag_coupling)
   bool implicit_fluid_viscosity = false;  ///< fluid.viscous_scheme = implicit
   double implicit_tolerance = 1e-5;
   int implicit_max_iterations = 500;
@@ -58,6 +59,7 @@ GranularModel<D> make_granular_model(const GranularMaterial& c, double h, double
   m.dilatancy_in_dt = c.dilatancy_in_dt;
   m.collisional_in_dt = c.collisional_in_dt;
   m.implicit_viscosity = c.implicit_viscosity;
+  m.implicit_drag_coupling = c.implicit_drag_coupling;
   m.implicit_fluid_viscosity = c.implicit_fluid_viscosity;
   m.implicit_tolerance = real(c.implicit_tolerance);
   m.implicit_max_iterations = c.implicit_max_iterations;

@@ -59,6 +59,10 @@ class GranularSolver {
     if (!kTwoPhase && model.implicit_viscosity)
       throw std::invalid_argument("rheology.viscous_scheme = implicit is implemented for two-phase scenes only; use "
                                   "rheology.viscous_scheme = explicit for dry granular scenes");
+    if (numerics.integrator != TimeIntegrator::midpoint)
+      throw std::invalid_argument("time.integrator = verlet is implemented for single-phase scenes only (its lagged "
+                                  "dissipative terms would need the drag and the solid stresses split too); use "
+                                  "time.integrator = midpoint");
     if (kTwoPhase && (particles.vel_s.size() != particles.size() || particles.solid_volume.size() != particles.size()))
       throw std::invalid_argument("two-phase scene without solid velocity / solid volume on every particle");
     const real cell = real(2) * m_.h * real(1.0 + num_.cell_skin);
@@ -96,6 +100,10 @@ class GranularSolver {
         }
         cg_diag_.resize(n_);
         fill(cg_diag_, real(1));
+        if (kTwoPhase && m_.implicit_viscosity && m_.implicit_drag_coupling) {  // the corrector's drag, in the solve
+          drag_beta_.resize(n_);
+          fill(drag_beta_, real(0));
+        }
         const auto iterations = static_cast<std::size_t>(m_.implicit_max_iterations);
         cg_sums_.resize(iterations + 1);
         cg_pap_.resize(iterations);
@@ -118,7 +126,7 @@ class GranularSolver {
     evaluate();
     stage(1.0, 1);
     if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
-    if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_));
+    if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_), drag_beta_.allocated());
     end_of_step();  // advances time and the step count
   }
 
@@ -160,9 +168,10 @@ class GranularSolver {
   /// Solves the backward-Euler viscous step over dt in place on the fluid (Fluid = true) or the grain velocities
   /// (called by step() when model().implicit_fluid_viscosity / implicit_viscosity; public for tests). Uses the
   /// viscosities and ghosts of the last evaluation. Throws NumericalError when the conjugate gradients do not reach
-  /// the tolerance within the iteration limit.
+  /// the tolerance within the iteration limit. `with_drag` (solid solve after a corrector that left the drag to it,
+  /// GranularModel::implicit_drag_coupling): the drag is solved together with the viscosity, then the fluid side.
   template <bool Fluid = false>
-  void implicit_viscosity_solve(real dt) {
+  void implicit_viscosity_solve(real dt, bool with_drag = false) {
     if constexpr (kTwoPhase) {
       profile::Scope prof(Fluid ? "stage:implicit_fluid_viscosity" : "stage:implicit_solid_viscosity");
       auto p = store_.view();
@@ -177,8 +186,9 @@ class GranularSolver {
       const index_t* ce = nb_.cell_end();
       const NeighbourListView nl = nb_.list();
       Vec<D, real>* x = Fluid ? p.vel : p.vel_s;
+      const real* beta = !Fluid && with_drag ? drag_beta_.data() : nullptr;
       parallel_for("implicit_visc_setup", n_,
-                   kernels::ImplicitViscositySetup<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt, nl});
+                   kernels::ImplicitViscositySetup<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt, nl, beta});
       // A x of the explicit-step velocity, the first guess
       parallel_for("implicit_visc_apply", n_,
                    kernels::ImplicitViscosityApply<Fluid, D>{p, g, w, grid_, cs, ce, m_, dt, x, w.adir, nl});
@@ -235,6 +245,7 @@ class GranularSolver {
       }
       if constexpr (Fluid)  // where there are no grains the solid velocity is the fluid's
         parallel_for("implicit_visc_follow", n_, FollowFluid{p, g, m_.phi_tiny});
+      if (beta) parallel_for("implicit_drag_finish", n_, kernels::ImplicitDragFinish<D>{p, g, m_, grid_, beta, dt});
     } else {
       (void)dt;
     }
@@ -588,7 +599,8 @@ class GranularSolver {
     parallel_for(which == 0 ? "granular_predictor" : "granular_corrector", n_,
                  kernels::GranularStage<D, kTwoPhase>{store_.view(), view(), store_.pos0.data(), store_.vel0.data(),
                                                       store_.vel_s0.data(), store_.rho0.data(),
-                                                      store_.solid_volume0.data(), grid_, m_, dt, which});
+                                                      store_.solid_volume0.data(), grid_, m_, dt, which,
+                                                      which == 1 ? drag_beta_.data() : nullptr});
   }
   /// The dt of this step: on the host (fixed dt between check steps, Numerics::dt_on_device off, or an implicit
   /// viscosity, whose solves need it on the host before the end of the step), or left on the device in the step
@@ -684,6 +696,7 @@ class GranularSolver {
   DeviceBuffer<kernels::PairState<D>> pair_;  // two-phase with numerics.pair_records: the neighbour loops' records
   DeviceBuffer<Vec<D, real>> cg_rhs_, cg_res_, cg_dir_, cg_adir_;  // implicit solid viscosity only
   DeviceBuffer<real> cg_diag_;
+  DeviceBuffer<real> drag_beta_;  // the corrector's drag coefficient, left to the solid solve (implicit_drag_coupling)
   // The conjugate-gradient scalars of a solve, on the device (kernels::ImplicitViscosityControl).
   DeviceBuffer<Sums<3>> cg_sums_;
   DeviceBuffer<double> cg_pap_;

@@ -81,6 +81,16 @@ void add_checkpoint_field_views(FrameFields<D>& f) {
     f.views.push_back(io::make_field("position_carry", &p.pos_carry[0][0], p.size(), D, "m"));
   if (p.rho_carry.size() == p.size())
     f.views.push_back(io::make_field("density_carry", p.rho_carry.data(), p.size(), 1, "kg/m^3"));
+  // The leapfrog's level n - 1 (time.integrator = verlet), so that a resumed run continues it bit for bit.
+  if (p.vel_prev.size() == p.size() && p.size() > 0) {
+    f.views.push_back(io::make_field("leapfrog_velocity_prev", &p.vel_prev[0][0], p.size(), D, "m/s"));
+    f.views.push_back(io::make_field("leapfrog_acceleration_dissipative_prev", &p.acc_diss_prev[0][0], p.size(), D,
+                                     "m/s^2"));
+    f.views.push_back(io::make_field("leapfrog_density_prev", p.rho_prev.data(), p.size(), 1, "kg/m^3"));
+    f.views.push_back(io::make_field("leapfrog_density_carry_prev", p.rho_carry_prev.data(), p.size(), 1, "kg/m^3"));
+    f.views.push_back(
+        io::make_field("leapfrog_density_rate_dissipative_prev", p.drho_diss_prev.data(), p.size(), 1, "kg/m^3/s"));
+  }
 }
 
 /// Rebuilds a particle set from a checkpoint (the fields make_field_views and add_checkpoint_field_views write).
@@ -101,6 +111,13 @@ HostParticles<D> particles_from_checkpoint(const io::Checkpoint& c) {
   if (c.has_field("solid_volume_carry")) p.solid_carry = c.field("solid_volume_carry").to_vector<real>();
   if (c.has_field("position_carry")) vecs("position_carry", p.pos_carry);
   if (c.has_field("density_carry")) p.rho_carry = c.field("density_carry").to_vector<real>();
+  if (c.has_field("leapfrog_velocity_prev")) {
+    vecs("leapfrog_velocity_prev", p.vel_prev);
+    vecs("leapfrog_acceleration_dissipative_prev", p.acc_diss_prev);
+    p.rho_prev = c.field("leapfrog_density_prev").to_vector<real>();
+    p.rho_carry_prev = c.field("leapfrog_density_carry_prev").to_vector<real>();
+    p.drho_diss_prev = c.field("leapfrog_density_rate_dissipative_prev").to_vector<real>();
+  }
   return p;
 }
 

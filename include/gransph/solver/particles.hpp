@@ -46,6 +46,12 @@ struct HostParticles {
   /// The same for the density (rho ~ 1000 kg/m^3 has an ulp of 6e-5 in float, and dt drho is a few ulp at
   /// dt = 1e-5 s: its rounding is a random walk of the pressure). Empty = zeros.
   std::vector<real> rho_carry;
+  /// The leapfrog's level n - 1 (Numerics::integrator = verlet, kernels/verlet_integrate.cuh): velocity, density and
+  /// its Kahan carry, and the lagged dissipative rates. Saved in checkpoints, so that a resumed run continues the
+  /// leapfrog where it stopped (bit-identical); empty = absent (a fresh scene, or a midpoint run): the solver then
+  /// starts with a forward Euler step.
+  std::vector<Vec<D, real>> vel_prev, acc_diss_prev;
+  std::vector<real> rho_prev, rho_carry_prev, drho_diss_prev;
 
   std::size_t size() const { return pos.size(); }
   /// Appends one particle; ids are assigned in order.
@@ -136,6 +142,13 @@ class ParticleStore {
       h.solid_volume = solid_volume.download();
       h.solid_carry = solid_carry.download();
     }
+    if (leapfrog_) {
+      h.vel_prev = vel0.download();
+      h.acc_diss_prev = acc_diss_prev.download();
+      h.rho_prev = rho0.download();
+      h.rho_carry_prev = rho_carry_prev.download();
+      h.drho_diss_prev = drho_diss_prev.download();
+    }
     return h;
   }
 
@@ -160,8 +173,30 @@ class ParticleStore {
     return v;
   }
 
+  /// Allocates the leapfrog's fields (Numerics::integrator = verlet, kernels/verlet_integrate.cuh): level n - 1
+  /// lives in vel0/rho0 (the midpoint scheme's predictor copies, unused by the leapfrog) and rho_carry_prev, the
+  /// lagged dissipative rates in acc_diss_prev/drho_diss_prev, this step's in acc_diss/drho_diss. From here on the
+  /// sort carries level n - 1 and the lagged rates with the particles. 8 (2D) or 10 (3D) more reals per particle.
+  /// Returns true when `h` holds a level n - 1 (a leapfrog checkpoint), which is then uploaded.
+  bool enable_leapfrog(const HostParticles<D>& h) {
+    leapfrog_ = true;
+    const std::size_t n = std::size_t(n_);
+    const bool has_prev = h.vel_prev.size() == n && h.acc_diss_prev.size() == n && h.rho_prev.size() == n &&
+                          h.rho_carry_prev.size() == n && h.drho_diss_prev.size() == n;
+    acc_diss.resize(n_);
+    drho_diss.resize(n_);
+    fill(acc_diss, Vec<D, real>::zero());
+    fill(drho_diss, real(0));
+    upload_or_zero(vel0, has_prev ? h.vel_prev : std::vector<Vec<D, real>>{}, Vec<D, real>::zero());
+    upload_or_zero(acc_diss_prev, has_prev ? h.acc_diss_prev : std::vector<Vec<D, real>>{}, Vec<D, real>::zero());
+    upload_or_zero(rho0, has_prev ? h.rho_prev : std::vector<real>{}, real(0));
+    upload_or_zero(rho_carry_prev, has_prev ? h.rho_carry_prev : std::vector<real>{}, real(0));
+    upload_or_zero(drho_diss_prev, has_prev ? h.drho_diss_prev : std::vector<real>{}, real(0));
+    return has_prev;
+  }
+
   /// Puts the particles in the order of the neighbour search's permutation (state fields only: rates and the
-  /// predictor copies are recomputed after a sort).
+  /// predictor copies are recomputed after a sort; the leapfrog's earlier level is state and moves too).
   void reorder(const index_t* perm) {
     reorder_field(pos, tmp_vec_, perm);
     reorder_field(vel, tmp_vec_, perm);
@@ -178,6 +213,13 @@ class ParticleStore {
       reorder_field(solid_volume, tmp_real_, perm);
       reorder_field(solid_carry, tmp_real_, perm);
     }
+    if (leapfrog_) {
+      reorder_field(vel0, tmp_vec_, perm);
+      reorder_field(rho0, tmp_real_, perm);
+      reorder_field(rho_carry_prev, tmp_real_, perm);
+      reorder_field(acc_diss_prev, tmp_vec_, perm);
+      reorder_field(drho_diss_prev, tmp_real_, perm);
+    }
   }
 
   index_t size() const { return n_; }
@@ -188,6 +230,8 @@ class ParticleStore {
   DeviceBuffer<index_t> id;
   DeviceBuffer<Vec<D, real>> vel_s, vel_s0;        // allocated only when Feat::has_solid
   DeviceBuffer<real> solid_volume, solid_volume0, solid_carry;  // allocated only when Feat::two_phase
+  DeviceBuffer<Vec<D, real>> acc_diss, acc_diss_prev;           // allocated only by enable_leapfrog()
+  DeviceBuffer<real> drho_diss, drho_diss_prev, rho_carry_prev;  // allocated only by enable_leapfrog()
 
  private:
   /// A field that may be absent on the host (an older checkpoint, a fresh scene): uploaded, or n_ zeros.
@@ -208,6 +252,7 @@ class ParticleStore {
     f.swap(tmp);
   }
   index_t n_ = 0;
+  bool leapfrog_ = false;
   DeviceBuffer<Vec<D, real>> tmp_vec_;
   DeviceBuffer<real> tmp_real_;
   DeviceBuffer<std::uint8_t> tmp_u8_;
