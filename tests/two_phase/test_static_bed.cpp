@@ -160,3 +160,18 @@ TEST(SolidPairFlux, EmptyDonorGivesNothingAndThePairStaysAntisymmetric) {
     EXPECT_EQ(solid_pair_flux(ck, pa, pb, lim), -solid_pair_flux(-ck, pb, pa, lim)) << k;
   }
 }
+
+// The leapfrog (time.integrator = verlet) is single-phase only: the two-phase solver refuses it by name instead of
+// running its stiff drag and solid stresses through a scheme that was not split for them.
+TEST(StaticBed, TwoPhaseSolverRefusesTheLeapfrog) {
+  StaticBedConfig c;
+  auto s = build_static_bed<2>(c);
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  try {
+    GranularSolver<Features<2, Phases::two_phase, false, true>> solver(s.particles, s.domain, s.model, n);
+    FAIL() << "the two-phase solver accepted time.integrator = verlet";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("time.integrator = verlet"), std::string::npos) << e.what();
+  }
+}

@@ -60,3 +60,6 @@ for part in $PARTS; do
   esac
 done
 log "done in $(now) s"
+# Only a few files come back from a call: everything in one tarball, beside the summary.
+tar czf /tmp/call.tar.gz -C "$OUT" . && find "$OUT" -mindepth 1 -delete && mv /tmp/call.tar.gz "$OUT/call.tar.gz"
+cp res/tests.log "$OUT/" 2>/dev/null
