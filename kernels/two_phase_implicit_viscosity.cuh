@@ -83,13 +83,13 @@ struct ImplicitViscosityView {
 /// The drag solved in the solid solve (GranularModel::implicit_drag_coupling): eliminating u_f' from the fluid's
 /// implicit drag, rt u_f' = rt u_f* - dt beta (u_f' - u_s'), turns the grains' drag dt V beta / phi (u_f' - u_s') into
 /// kappa (u_f* - u_s') with kappa = dt V beta rt / (phi (rt + dt beta)) in the solve's units (weight rho_s V): kappa
-/// on the diagonal and kappa u_f* on the right-hand side (still symmetric positive definite). rt = rho~, V = m/rho~.
+/// on the diagonal and kappa u_f* on the right-hand side (still symmetric positive definite). rt = rho~, V = m/rho~,
+/// so V rt = m: kappa = dt beta m / (phi (rt + dt beta)).
 template <int D>
 GRANSPH_INLINE real drag_solve_coefficient(const ParticleView<D>& p, const GranularView<D>& g, real beta, real dt,
                                            index_t a) {
-  const real rt = p.rho[a];
   const real dtb = dt * beta;
-  return dtb * (p.mass[a] / rt) * rt / (g.phi_s[a] * (rt + dtb));
+  return dtb * p.mass[a] / (g.phi_s[a] * (p.rho[a] + dtb));
 }
 
 /// Assembles the diagonal and the right-hand side from the explicit-step velocity u* (p.vel or p.vel_s).

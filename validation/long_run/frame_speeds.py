@@ -53,8 +53,8 @@ def main() -> int:
         mean_disp = [float("nan"), float("nan")]
         if prev is not None and grains.any():
             pos_prev = dict(zip(prev["id"][prev["type"] == 0], prev["position"][prev["type"] == 0]))
-            ids = c["id"][grains]
-            dv = [c["position"][grains][i] - pos_prev[j] for i, j in enumerate(ids) if j in pos_prev]
+            ids, pos_grains = c["id"][grains], c["position"][grains]
+            dv = [pos_grains[i] - pos_prev[j] for i, j in enumerate(ids) if j in pos_prev]
             disp = float(np.median([np.linalg.norm(d) for d in dv])) if dv else float("nan")
             if dv and t > prev_t:
                 m = np.mean(dv, axis=0) / (t - prev_t)
