@@ -45,6 +45,16 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
              "neighbour loops read a Verlet list per particle, built at every rebuild of the cell lists, instead of "
              "walking the cells (same pairs; one index per candidate within the cell size; 4 B per particle per list "
              "entry; see docs/performance.md)");
+  p.add_real("sph.skin_margin", -1.0, "steps",
+             "the neighbour rebuild rule's margin, in steps of the fastest particle's motion: a rebuild when the largest "
+             "displacement plus this many times |u|max dt exceeds h skin; -1 = by the integrator (2 for midpoint, whose "
+             "corrector evaluates at half-step positions; 0 for verlet, which evaluates only where the check measured; "
+             "see docs/numerics.md)",
+             -1.0, 8.0);
+  p.add_bool("sph.wall_rows_fluid_only", true,
+             "with the neighbour lists, a wall's row holds its fluid (mixture) neighbours only (only the wall passes "
+             "read a wall's row, and they skip wall neighbours: same pairs, same order; shorter wall rows, empty ones "
+             "away from the water)");
   p.add_bool("gpu.dt_on_device", true,
              "choose the time step on the device and read it back with the end-of-step check, in one copy (one host "
              "round trip per step instead of two; the same dt; see docs/performance.md)");
@@ -99,6 +109,11 @@ Numerics numerics_from(const ParamSet& p) {
   n.cells_per_support = static_cast<int>(p.integer("sph.cells_per_support"));
   n.row_ranges = p.boolean("sph.row_ranges");
   n.neighbour_list = p.boolean("sph.neighbour_list");
+  n.skin_margin_steps = p.real("sph.skin_margin");
+  if (n.skin_margin_steps < 0 && n.skin_margin_steps != -1.0)
+    throw std::invalid_argument("sph.skin_margin = " + std::to_string(n.skin_margin_steps) +
+                                ": the margin is a number of steps >= 0, or -1 for the integrator's default");
+  n.wall_rows_fluid_only = p.boolean("sph.wall_rows_fluid_only");
   n.wall_no_tension = p.boolean("wall.no_tension");
   n.fixed_dt_check_interval = static_cast<int>(p.integer("time.fixed_dt_check_interval"));
   n.integrator = p.string("time.integrator") == "verlet" ? TimeIntegrator::verlet : TimeIntegrator::midpoint;

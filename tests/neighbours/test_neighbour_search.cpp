@@ -224,8 +224,10 @@ void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0, bo
 /// The rows of a NeighbourList hold, for every particle, the cell walk's candidates within the cutoff in the walk's
 /// order, whatever the row's length modulo the chunk the build stores at once (neighbour_list.hpp): the particles
 /// cluster towards one corner so that the rows run from a few entries to ~100 and every remainder occurs.
+/// With `wall_rows` (NeighbourList::build's wall_types), every third particle is a wall (type 1), and a wall's row
+/// must hold the fluid (type 0) candidates of its cell walk only, in the walk's order; the fluid rows keep all.
 template <int D>
-void check_list_rows(unsigned seed) {
+void check_list_rows(unsigned seed, bool wall_rows = false) {
   Case<D> c;
   c.periodic = 0;
   c.reach = 1;
@@ -243,14 +245,19 @@ void check_list_rows(unsigned seed) {
   }
   const index_t n = static_cast<index_t>(c.pos.size());
   const auto grid = make_cell_grid<D, real>(c.lo, c.hi, 0u, c.support, 1);
-  DeviceSet<D> set(c.pos, std::vector<std::uint8_t>(n, 0));
+  std::vector<std::uint8_t> types(n, 0);
+  if (wall_rows)
+    for (index_t i = 0; i < n; i += 3) types[i] = 1;
+  DeviceSet<D> set(c.pos, types);
   DeviceBuffer<Vec<D, real>> spos(n);
+  DeviceBuffer<std::uint8_t> stype(n);
   NeighbourSearch<D> ns;
   ns.configure(grid);
   set.build(ns);
   gather(ns.permutation(), set.pos.data(), spos.data(), n);
+  gather(ns.permutation(), set.type.data(), stype.data(), n);
   NeighbourList<D> nl;
-  nl.build(grid, ns.cell_start(), ns.cell_end(), spos.data(), n, c.support);
+  nl.build(grid, ns.cell_start(), ns.cell_end(), spos.data(), n, c.support, wall_rows ? stype.data() : nullptr);
   EXPECT_EQ(nl.capacity() % detail::kListChunk, 0u) << "rows must be whole chunks";
   EXPECT_GE(nl.capacity(), nl.longest());
 
@@ -265,6 +272,7 @@ void check_list_rows(unsigned seed) {
   const index_t* cs = ns.cell_start();
   const index_t* ce = ns.cell_end();
   const Vec<D, real>* P = spos.data();
+  const std::uint8_t* T = stype.data();
   const real s2 = c.support * c.support;
   parallel_for("test_list_rows", n, [=] GRANSPH_HD(index_t a) {
     C[a] = v.count[a];
@@ -272,6 +280,7 @@ void check_list_rows(unsigned seed) {
       R[static_cast<std::size_t>(a) * cap + k] = v.index[static_cast<std::size_t>(a) * v.capacity + k];
     index_t k = 0;
     for_each_neighbour(grid, cs, ce, P, P[a], s2, [&](index_t b, const Vec<D, real>&, real) {
+      if (wall_rows && T[a] != 0 && T[b] != 0) return;  // a wall's row: its fluid candidates only
       if (k < cap) W[static_cast<std::size_t>(a) * cap + k] = b;
       ++k;
     });
@@ -290,6 +299,18 @@ void check_list_rows(unsigned seed) {
   }
   EXPECT_EQ(std::count(remainder.begin(), remainder.end(), true), static_cast<long>(detail::kListChunk))
       << "not every row length modulo the chunk occurred";
+  if (wall_rows) {  // the walls' rows are shorter: about a third of their candidates are gone
+    const auto th = stype.download();
+    double wall_mean = 0, fluid_mean = 0;
+    index_t walls = 0;
+    for (index_t a = 0; a < n; ++a) {
+      if (th[a] != 0) ++walls, wall_mean += ch[a];
+      else fluid_mean += ch[a];
+    }
+    wall_mean /= walls;
+    fluid_mean /= (n - walls);
+    EXPECT_LT(wall_mean, 0.8 * fluid_mean) << "the walls' rows still hold their wall neighbours";
+  }
   EXPECT_LT(shortest, detail::kListChunk);
   EXPECT_GT(nl.longest(), 4 * detail::kListChunk);
 }
@@ -346,6 +367,8 @@ TEST(NeighbourSearch, ListSkin3DOpenHalfCellsRows) {  // the 3D default (two cel
 }
 TEST(NeighbourSearch, ListRowsHoldTheCellWalk2D) { check_list_rows<2>(51); }
 TEST(NeighbourSearch, ListRowsHoldTheCellWalk3D) { check_list_rows<3>(52); }
+TEST(NeighbourSearch, WallRowsHoldTheirFluidNeighboursOnly2D) { check_list_rows<2>(53, true); }
+TEST(NeighbourSearch, WallRowsHoldTheirFluidNeighboursOnly3D) { check_list_rows<3>(54, true); }
 TEST(NeighbourSearch, ListWithoutSkin2DPeriodicX) { check_against_brute_force(make_case<2>(45, 1u, 800), 0, 0, true); }
 
 TEST(NeighbourSearch, HalfCellsNeedFivePeriodicCellsAndReachOneOrTwo) {

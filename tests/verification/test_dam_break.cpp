@@ -103,6 +103,88 @@ TEST(DamBreak, NeighbourListGivesTheSameState) {
   });
 }
 
+namespace {
+/// Pairs closer than the support at the present positions that the solver's neighbour lists do not hold: the cell
+/// walk (which tolerates twice the displacement the skin rule allows) finds every pair, and each must be in the row
+/// of its first particle; a wall's row must hold its fluid neighbours (Numerics::wall_rows_fluid_only).
+template <class Solver>
+double pairs_missing_from_the_lists(Solver& s) {
+  const NeighbourListView list = s.neighbour_list();
+  if (!list.index) return -1;
+  const auto v = s.store().view();
+  const auto grid = s.grid();
+  const index_t* cs = s.cell_start();
+  const index_t* ce = s.cell_end();
+  const real support = SmoothingKernel<2, real>(s.model().kernel, s.model().h).support();
+  const real s2 = support * support;
+  const index_t n = s.size();
+  DeviceBuffer<double> missing(n);
+  double* out = missing.data();
+  parallel_for("test_pairs_missing", n, [=] GRANSPH_HD(index_t a) {
+    const bool wall = v.type[a] != 0;
+    const index_t* row = list.index + static_cast<std::size_t>(a) * list.capacity;
+    double m = 0;
+    for_each_neighbour(grid, cs, ce, v.pos, v.pos[a], s2, [&](index_t b, const Vec<2, real>&, real) {
+      if (wall && v.type[b] != 0) return;
+      bool found = false;
+      for (index_t k = 0; k < list.count[a]; ++k) found = found || row[k] == b;
+      if (!found) m += 1;
+    });
+    out[a] = m;
+  });
+  double total = 0;
+  for (double m : missing.download()) total += m;
+  return total;
+}
+}  // namespace
+
+// The leapfrog evaluates its rates only at the positions the end-of-step check has just measured, so its skin rule
+// needs no margin (Numerics::skin_margin_for: 0, against the midpoint scheme's 2 |u|max dt): checked at every step of
+// the surge, with both wall models, that the lists hold every pair the rates pass then visits; and the rule rebuilds
+// less often than the midpoint scheme's.
+TEST(DamBreak, VerletListsHoldEveryPairWithoutAMargin) {
+  for (WallModel wm : {WallModel::adami, WallModel::dynamic}) {
+    DamBreakConfig c;
+    c.dp = 0.05;
+    c.wall_model = wm;
+    auto s = build_dam_break(c);
+    Numerics verlet;
+    verlet.integrator = TimeIntegrator::verlet;
+    ASSERT_EQ(verlet.skin_margin_for(verlet.integrator), 0.0);
+    FluidSolver<FluidFeatures<2>> a(s.particles, s.domain, s.model, verlet);
+    FluidSolver<FluidFeatures<2>> b(s.particles, s.domain, s.model, Numerics{});
+    double missing = 0, worst = 0;  // worst: the largest displacement from the build's positions, over h skin
+    std::uint64_t checked = 0;
+    const double allowance = double(s.model.h) * verlet.cell_skin;
+    while (a.time() < 0.6) {
+      a.step();
+      ASSERT_GT(a.neighbour_list_capacity(), index_t(0));
+      if (a.neighbour_rebuild_due()) continue;  // the next step rebuilds first
+      // The rows are complete while no particle is more than h skin from where the build saw it: the rule's promise
+      // at the positions the next rates pass evaluates at (a too small margin breaks it before a pair is missed).
+      const auto now = a.snapshot();
+      const auto ref = a.neighbour_reference();
+      for (std::size_t i = 0; i < ref.size(); ++i)
+        worst = std::max(worst, std::sqrt(double(norm2(now.pos[i] - ref[i]))) / allowance);
+      missing += pairs_missing_from_the_lists(a);
+      ++checked;
+    }
+    while (b.time() < 0.6) b.step();
+    std::printf("%s walls: %llu steps checked, largest displacement %.4f h skin, %g pairs missing; builds %llu of "
+                "%llu steps (verlet), %llu of %llu (midpoint)\n",
+                wm == WallModel::adami ? "adami" : "dynamic", static_cast<unsigned long long>(checked), worst, missing,
+                static_cast<unsigned long long>(a.neighbour_builds()), static_cast<unsigned long long>(a.steps()),
+                static_cast<unsigned long long>(b.neighbour_builds()), static_cast<unsigned long long>(b.steps()));
+    EXPECT_EQ(missing, 0.0);
+    EXPECT_LE(worst, 1.0);
+    EXPECT_GT(worst, 0.5);  // the rule let the lists age well into the skin
+    EXPECT_GT(checked, 100u);
+    EXPECT_GT(a.neighbour_builds(), 3u);  // the surge moved the particles through the skin several times
+    // Builds per step: fewer without the margin.
+    EXPECT_LT(double(a.neighbour_builds()) / double(a.steps()), double(b.neighbour_builds()) / double(b.steps()));
+  }
+}
+
 // The time step chosen on the device (Numerics::dt_on_device, one host round trip per step) against the host's: the
 // same arithmetic in double, so the same dt at every step and the same bits, with both wall models.
 TEST(DamBreak, DtOnDeviceGivesTheSameState) {

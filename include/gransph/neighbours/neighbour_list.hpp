@@ -11,6 +11,8 @@
 /// when a rebuild finds a fuller row), particle-major, so a team's lanes read consecutive entries.
 #pragma once
 
+#include <cstdint>
+
 #include "gransph/core/algorithms.hpp"
 #include "gransph/core/buffer.hpp"
 #include "gransph/neighbours/cell_grid.hpp"
@@ -25,6 +27,8 @@ constexpr index_t kListChunk = 8;
 
 /// Fills row a with the particles of the cell walk within `cutoff2` of particle a (a itself included, as in the
 /// walk); counts all of them, so that a row longer than the capacity (a multiple of kListChunk) is seen.
+/// With `wall_types`, the row of a particle whose type is not 0 (a wall) keeps only the candidates of type 0 (the
+/// moving particles), in the same order.
 template <int D>
 struct FillNeighbourList {
   CellGrid<D, real> grid;
@@ -35,12 +39,15 @@ struct FillNeighbourList {
   index_t* index;
   index_t* count;
   index_t capacity;
+  const std::uint8_t* wall_types = nullptr;  ///< the particle types, or null: every row keeps every candidate
   GRANSPH_HD void operator()(index_t a) const {
     index_t c = 0;
     index_t* row = index + static_cast<std::size_t>(a) * capacity;
+    const bool moving_only = wall_types && wall_types[a] != 0;
     // The last kListChunk entries, newest in e7: a shift instead of an indexed write keeps them in registers.
     index_t e0 = 0, e1 = 0, e2 = 0, e3 = 0, e4 = 0, e5 = 0, e6 = 0, e7 = 0;
     for_each_neighbour(grid, cell_start, cell_end, pos, pos[a], cutoff2, [&](index_t b, const Vec<D, real>&, real) {
+      if (moving_only && wall_types[b] != 0) return;
       e0 = e1; e1 = e2; e2 = e3; e3 = e4; e4 = e5; e5 = e6; e6 = e7; e7 = b;
       ++c;
       if (c % kListChunk == 0 && c <= capacity) store_chunk(row + (c - kListChunk), e0, e1, e2, e3, e4, e5, e6, e7);
@@ -78,16 +85,17 @@ class NeighbourList {
  public:
   /// Builds the rows from the cell lists of `grid` (cell_start/end over the sorted positions `pos`). One
   /// max-reduction per build checks the capacity; a fuller row grows it (with 1/8 to spare, rounded up to a whole
-  /// chunk) and the build is redone.
+  /// chunk) and the build is redone. With `wall_types` (the particle types, 0 = moving), the rows of the walls
+  /// (type != 0) hold their moving neighbours only: for solvers in which no pass reads a wall's wall neighbours.
   void build(const CellGrid<D, real>& grid, const index_t* cell_start, const index_t* cell_end,
-             const Vec<D, real>* pos, index_t n, real cutoff) {
+             const Vec<D, real>* pos, index_t n, real cutoff, const std::uint8_t* wall_types = nullptr) {
     count_.resize(n);
     const real cutoff2 = cutoff * cutoff;
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (index_.size() < static_cast<std::size_t>(n) * capacity_) index_.resize(static_cast<std::size_t>(n) * capacity_);
       parallel_for("neighbour_list", n,
                    detail::FillNeighbourList<D>{grid, cell_start, cell_end, pos, cutoff2, index_.data(), count_.data(),
-                                                capacity_});
+                                                capacity_, wall_types});
       longest_ = static_cast<index_t>(reduce_max<double>(n, detail::RowLength{count_.data()}, 0.0));
       if (longest_ <= capacity_) break;
       capacity_ = (longest_ + longest_ / 8 + 4 + detail::kListChunk - 1) / detail::kListChunk * detail::kListChunk;

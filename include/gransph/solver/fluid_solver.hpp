@@ -50,6 +50,12 @@ struct Numerics {
   /// Neighbour loops over Verlet lists built at every rebuild (neighbour_list.hpp) instead of the cells; same pairs
   /// and, with one lane, the same sums (the order differs only where a row wraps around a periodic axis).
   bool neighbour_list = true;
+  /// The skin rule's margin in steps of the fastest particle's motion (neighbour_maintenance.hpp); < 0: by the
+  /// integrator (2 for the midpoint scheme, 0 for the leapfrog; skin_margin_for()).
+  double skin_margin_steps = -1;
+  /// With the lists, the walls' rows hold their fluid (mixture) neighbours only: in both solvers only the wall passes
+  /// read a wall's row, and they skip wall neighbours (the same pairs are visited, in the same order).
+  bool wall_rows_fluid_only = true;
   bool wall_no_tension = true;      ///< Adami walls: extrapolated fluid pressure floored at p_background
   int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n)
   int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
@@ -65,6 +71,12 @@ struct Numerics {
   /// reduction, in one copy (step_record.hpp: one host round trip per step instead of two; the same dt to the bit).
   /// With an implicit viscosity (whose solves need the dt on the host first) the step keeps the host path.
   bool dt_on_device = true;
+
+  /// The skin rule's margin (skin_margin_steps, or by the integrator when it is negative).
+  double skin_margin_for(TimeIntegrator i) const {
+    if (skin_margin_steps >= 0) return skin_margin_steps;
+    return i == TimeIntegrator::verlet ? 0.0 : 2.0;
+  }
 
   /// The time-step rule as plain numbers (for the device).
   DtRule dt_rule() const { return DtRule{cfl_acoustic, cfl_force, cfl_viscous, fixed_dt, dt_min}; }
@@ -183,7 +195,8 @@ class FluidSolver {
                                     cells_per_support_for(num_.cells_per_support, D),
                                     num_.row_ranges);
     store_.upload(particles);
-    nb_.configure(grid_, model_.h, num_.cell_skin, num_.rebuild_every_step, num_.neighbour_list);
+    nb_.configure(grid_, model_.h, num_.cell_skin, num_.rebuild_every_step, num_.neighbour_list,
+                  num_.skin_margin_for(num_.integrator), num_.wall_rows_fluid_only);
     n_ = store_.size();
     const index_t walls = count_walls(particles.type);
     resolve_teams(num_, n_, walls);
@@ -243,6 +256,13 @@ class FluidSolver {
   std::uint64_t neighbour_builds() const { return nb_.builds(); }
   /// The neighbour lists in use (sph.neighbour_list): row length, 0 when the loops walk the cells.
   index_t neighbour_list_capacity() const { return nb_.list_capacity(); }
+  /// The neighbour lists in use (empty when the loops walk the cells) and the cell tables they were built from, in
+  /// the current particle order (for tests that check the rows against the cell walk).
+  NeighbourListView neighbour_list() const { return nb_.list(); }
+  const index_t* cell_start() const { return nb_.cell_start(); }
+  const index_t* cell_end() const { return nb_.cell_end(); }
+  /// True when the next step starts with a rebuild (the skin rule found the lists too stale).
+  bool neighbour_rebuild_due() const { return nb_.due(); }
 
   /// Runs the watchdog on the present state (e.g. the initial one, before anything is written): throws
   /// NumericalError naming the first bad particle.

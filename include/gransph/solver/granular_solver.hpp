@@ -72,7 +72,10 @@ class GranularSolver {
     HostParticles<D> p = particles;
     if (!kTwoPhase) p.vel_s.clear();
     store_.upload(p);
-    nb_.configure(grid_, m_.h, num_.cell_skin, num_.rebuild_every_step, num_.neighbour_list);
+    // A wall's row is read only by the wall passes (GranularWallsA/B), which skip wall neighbours: fluid-only rows
+    // serve (Numerics::wall_rows_fluid_only); the strain, rates and implicit passes skip wall particles.
+    nb_.configure(grid_, m_.h, num_.cell_skin, num_.rebuild_every_step, num_.neighbour_list,
+                  num_.skin_margin_for(num_.integrator), num_.wall_rows_fluid_only);
     n_ = store_.size();
     const index_t walls = count_walls(p.type);
     resolve_teams(num_, n_, walls);

@@ -4,7 +4,8 @@
 /// Cells are (1 + skin) 2h wide, so a cell list built from the reference positions x_ref still finds every pair
 /// closer than the support 2h as long as no particle has moved more than 2h skin from x_ref (the query side uses
 /// the current position). The lists (and the particle order) are therefore rebuilt only when the largest
-/// displacement since the last build, plus twice the motion of one step, exceeds half that allowance, h skin: the
+/// displacement since the last build, plus a margin for the positions the next step evaluates at (twice the motion of
+/// one step for the midpoint scheme, none for the leapfrog: see configure()), exceeds half that allowance, h skin: the
 /// other half is the cells' spare margin. The Verlet lists (neighbour_list.hpp) use all of h skin, since a pair's
 /// distance changes by the motion of both particles. The check is one max-reduction that the
 /// solvers fuse with their watchdog, so it costs no extra pass or host round trip.
@@ -27,10 +28,16 @@ class NeighbourMaintenance {
  public:
   /// `every_step` rebuilds before every step (the reference behaviour); otherwise the skin check decides.
   /// `list` also builds a Verlet list at every rebuild (neighbour_list.hpp; not with every-step rebuilds, where
-  /// it would be built for one step).
-  void configure(const CellGrid<D, real>& grid, real h, double skin, bool every_step, bool list = false) {
+  /// it would be built for one step). `margin_steps`: the rule's margin in steps of the fastest particle's motion
+  /// (2 for the midpoint scheme, whose corrector evaluates at half-step positions the check has not seen; 0 for the
+  /// leapfrog, which evaluates only at the positions the check has just measured). `wall_rows_fluid_only`: the
+  /// walls' rows hold their fluid neighbours only (for solvers in which no pass reads a wall's wall neighbours).
+  void configure(const CellGrid<D, real>& grid, real h, double skin, bool every_step, bool list = false,
+                 double margin_steps = 2.0, bool wall_rows_fluid_only = false) {
     ns_.configure(grid);
     threshold_ = double(h) * skin;
+    margin_steps_ = margin_steps;
+    wall_rows_fluid_only_ = wall_rows_fluid_only;
     every_step_ = every_step || !(skin > 0);
     use_list_ = list && !every_step_;
     // the cell size (what the cells guarantee to hold), and a little round-off to spare
@@ -51,7 +58,7 @@ class NeighbourMaintenance {
     ns_.build(v.pos, v.type, v.id, n);
     store.reorder(ns_.permutation());
     ref_.copy_from(store.pos);
-    build_list(n);
+    build_list(n, store.view().type);
     due_ = false;
   }
 
@@ -72,7 +79,7 @@ class NeighbourMaintenance {
     DeviceBuffer<Vec<D, real>> tmp(n);
     gather(ns_.permutation(), ref_.data(), tmp.data(), n);
     ref_.swap(tmp);
-    build_list(n);  // from the reference positions, as the interrupted run built it
+    build_list(n, store.view().type);  // from the reference positions, as the interrupted run built it
     due_ = false;
   }
 
@@ -80,7 +87,7 @@ class NeighbourMaintenance {
   /// largest squared speed and time step of the step just made.
   void update(double max_disp2, double max_speed2, double dt) {
     if (every_step_) return;
-    const double reach = std::sqrt(max_disp2) + 2.0 * std::sqrt(max_speed2) * dt;
+    const double reach = std::sqrt(max_disp2) + margin_steps_ * std::sqrt(max_speed2) * dt;
     if (!(reach <= threshold_)) due_ = true;  // NaN rebuilds too
   }
 
@@ -98,10 +105,11 @@ class NeighbourMaintenance {
  private:
   /// Builds the Verlet lists; if their memory cannot be had (a rebuild that finds longer rows on a full card), the
   /// run goes on walking the cells (the same pairs; on the GPU with teams of lanes the sums differ by round-off).
-  void build_list(index_t n) {
+  void build_list(index_t n, const std::uint8_t* type) {
     if (!use_list_) return;
     try {
-      list_.build(ns_.grid(), ns_.cell_start(), ns_.cell_end(), ref_.data(), n, cutoff_);
+      list_.build(ns_.grid(), ns_.cell_start(), ns_.cell_end(), ref_.data(), n, cutoff_,
+                  wall_rows_fluid_only_ ? type : nullptr);
     } catch (const std::exception& e) {
 #if defined(GRANSPH_BACKEND_CUDA)
       (void)cudaGetLastError();  // a failed cudaMalloc is not sticky: clear it so later launches do not report it
@@ -117,6 +125,8 @@ class NeighbourMaintenance {
   NeighbourList<D> list_;
   DeviceBuffer<Vec<D, real>> ref_;
   double threshold_ = 0;
+  double margin_steps_ = 2.0;
+  bool wall_rows_fluid_only_ = false;
   bool every_step_ = true;
   bool use_list_ = false;
   real cutoff_ = 0;

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Session 15's device call: the leapfrog's skin rule without a margin (sph.skin_margin -1 = 0 for verlet) and the
+# walls' rows holding their fluid neighbours only (sph.wall_rows_fluid_only), against the binaries before them
+# (OLD, devbin/cc15) and against each other on one binary (B). Parts, in the order PARTS names them:
+#   tests    GPU tests of the change: test_neighbours (all, the wall rows included), test_dam_break (all, the
+#            margin-free lists checked at every step among them);
+#   ab       gransph_bench (ab_binaries.sh, 3 x 300 steps after 20, with the per-stage profile): SPHERIC at the
+#            benchmark's spacing with verlet in the old binary, the new one with each change alone and both, and the
+#            midpoint scheme old/new (where only the wall rows change); the 2D dam break at dp 3 mm old/new; the
+#            2D two-phase collapse at 1 and 2 mm old/new (the wall rows only: it is a midpoint scene);
+#   skin     the new binary's SPHERIC (verlet) at sph.cell_skin SKINS;
+#   spheric  SPHERIC to SPHERIC_T_END s with verlet in the new binary (probes every 5 ms): the rebuilds over a whole
+#            run and the accuracy against session 14's series (benchmarks/results/spheric-1s-h100-session14-*.csv);
+#   hold     call_integrators.sh's hold part (HOLD_DIR, HOLD_STEPS, HOLD_SHARE; the binaries of OLD).
+#   B=devbin/cc16 OLD=devbin/cc15 PARTS="tests ab skin spheric" validation/device/call_lists.sh
+set -uo pipefail
+T0=$(date +%s)
+OUT="${OUT:-/tmp/gransph-call}"
+B="${B:-devbin/cc16}"
+OLD="${OLD:-devbin/cc15}"
+BUDGET="${BUDGET:-560}"
+PARTS="${PARTS:-tests ab skin spheric}"
+SP="spheric_dam_break:scene.dp=0.0094"
+mkdir -p "$OUT" res
+now() { echo $(( $(date +%s) - T0 )); }
+log() { echo "[+$(now)s] $*" | tee -a "$OUT/summary.txt"; }
+nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a "$OUT/summary.txt"
+log "binaries: new $(cat "$B/COMMIT" 2>/dev/null || echo unknown), old $(cat "$OLD/COMMIT" 2>/dev/null || echo unknown); parts: $PARTS"
+V="time.integrator=verlet"
+
+for part in $PARTS; do
+  case $part in
+    tests)
+      OUT="$OUT" B="$B" BUDGET=$(( BUDGET - $(now) )) PARTS=tests \
+        TESTS="${TESTS:-test_neighbours:* test_dam_break:* test_column_collapse:*NeighbourList*:*PairRecords*:*DtOnDevice*}" \
+        validation/device/call_hold_and_collapse.sh > res/tests.log 2>&1
+      log "tests rc $?" ;;
+    ab)
+      mkdir -p "$OUT/ab"
+      OUT="$OUT/ab" AB_STEPS="${AB_STEPS:-300}" AB_CASES="$SP" \
+        AB_BUILDS="before=$OLD:$V rowsonly=$B:$V,sph.skin_margin=2 marginonly=$B:$V,sph.wall_rows_fluid_only=false after=$B:$V mid_before=$OLD mid_after=$B" \
+        validation/device/ab_binaries.sh > res/ab-spheric.log 2>&1
+      log "ab spheric rc $?"
+      OUT="$OUT/ab" AB_STEPS="${AB_STEPS:-300}" AB_CASES="dam_break:scene.dp=0.003" \
+        AB_BUILDS="before=$OLD:$V after=$B:$V" validation/device/ab_binaries.sh > res/ab-dambreak.log 2>&1
+      log "ab dam break rc $?"
+      OUT="$OUT/ab" AB_STEPS="${AB_STEPS:-300}" AB_CASES="column_collapse:scene.dp=0.001;column_collapse:scene.dp=0.002" \
+        AB_BUILDS="before=$OLD after=$B" validation/device/ab_binaries.sh > res/ab-collapse.log 2>&1
+      log "ab collapse rc $?"
+      cat "$OUT/ab/summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
+    skin)
+      mkdir -p "$OUT/skin"
+      builds=""; for s in ${SKINS:-0.05 0.15 0.2}; do builds="$builds skin$s=$B:$V,sph.cell_skin=$s"; done
+      OUT="$OUT/skin" AB_STEPS="${AB_STEPS:-300}" AB_CASES="$SP" AB_BUILDS="$builds" \
+        validation/device/ab_binaries.sh > res/skin.log 2>&1
+      log "skin rc $?"
+      cat "$OUT/skin/summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
+    spheric)
+      rm -rf runs/spheric-verlet
+      timeout "${SPHERIC_SHARE:-150}" "$B/problems/spheric_dam_break/gransph_spheric_dam_break" \
+        --scene.dp "${SPHERIC_DP:-0.0094}" --time.end "${SPHERIC_T_END:-1.0}" --time.integrator verlet \
+        --output.frame_interval 0 --output.probe_interval 0.005 --output.checkpoint_interval 0 \
+        --output.progress_interval 20 -o runs/spheric-verlet > res/spheric-verlet.log 2>&1
+      log "spheric verlet rc $?: $(grep -E '^(done|error|SPHERIC|neighbour)' res/spheric-verlet.log | tr '\n' ' ' | cut -c1-300)"
+      cp runs/spheric-verlet/probes.csv "$OUT/spheric-verlet.csv" 2>/dev/null
+      cp runs/spheric-verlet/diagnostics.csv "$OUT/spheric-verlet-diagnostics.csv" 2>/dev/null
+      cp res/spheric-verlet.log "$OUT/" 2>/dev/null ;;
+    hold)
+      OUT="$OUT" B="$OLD" BUDGET=$(( BUDGET - $(now) )) PARTS=hold HOLD_DIR="${HOLD_DIR:-runs-hold/deposit-6mm-237}" \
+        HOLD_STEPS="${HOLD_STEPS:-2000000}" HOLD_SHARE="${HOLD_SHARE:-470}" \
+        validation/device/call_hold_and_collapse.sh > res/hold-call.log 2>&1
+      log "hold rc $?" ;;
+    *) log "unknown part '$part' (tests, ab, skin, spheric, hold)" ;;
+  esac
+done
+log "done in $(now) s"
+# Only a few files come back from a call: everything in one tarball, beside the summary.
+cp res/*.log "$OUT/" 2>/dev/null
+tar czf /tmp/call.tar.gz -C "$OUT" . && find "$OUT" -mindepth 1 -delete && mv /tmp/call.tar.gz "$OUT/call.tar.gz"
