@@ -227,7 +227,7 @@ void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0, bo
 /// With `wall_rows` (NeighbourList::build's wall_types), every third particle is a wall (type 1), and a wall's row
 /// must hold the fluid (type 0) candidates of its cell walk only, in the walk's order; the fluid rows keep all.
 template <int D>
-void check_list_rows(unsigned seed, bool wall_rows = false) {
+void check_list_rows(unsigned seed, bool wall_rows = false, int reach = 1, bool row_ranges = false) {
   Case<D> c;
   c.periodic = 0;
   c.reach = 1;
@@ -244,7 +244,7 @@ void check_list_rows(unsigned seed, bool wall_rows = false) {
     c.pos.push_back(x);
   }
   const index_t n = static_cast<index_t>(c.pos.size());
-  const auto grid = make_cell_grid<D, real>(c.lo, c.hi, 0u, c.support, 1);
+  const auto grid = make_cell_grid<D, real>(c.lo, c.hi, 0u, c.support, reach, row_ranges);
   std::vector<std::uint8_t> types(n, 0);
   if (wall_rows)
     for (index_t i = 0; i < n; i += 3) types[i] = 1;
@@ -369,6 +369,9 @@ TEST(NeighbourSearch, ListRowsHoldTheCellWalk2D) { check_list_rows<2>(51); }
 TEST(NeighbourSearch, ListRowsHoldTheCellWalk3D) { check_list_rows<3>(52); }
 TEST(NeighbourSearch, WallRowsHoldTheirFluidNeighboursOnly2D) { check_list_rows<2>(53, true); }
 TEST(NeighbourSearch, WallRowsHoldTheirFluidNeighboursOnly3D) { check_list_rows<3>(54, true); }
+TEST(NeighbourSearch, WallRowsHoldTheirFluidNeighboursOnly3DHalfCellsRows) {  // the 3D default: the same order
+  check_list_rows<3>(55, true, 2, true);
+}
 TEST(NeighbourSearch, ListWithoutSkin2DPeriodicX) { check_against_brute_force(make_case<2>(45, 1u, 800), 0, 0, true); }
 
 TEST(NeighbourSearch, HalfCellsNeedFivePeriodicCellsAndReachOneOrTwo) {

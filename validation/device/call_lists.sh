@@ -11,7 +11,9 @@
 #   skin     the new binary's SPHERIC (verlet) at sph.cell_skin SKINS;
 #   spheric  SPHERIC to SPHERIC_T_END s with verlet in the new binary (probes every 5 ms): the rebuilds over a whole
 #            run and the accuracy against session 14's series (benchmarks/results/spheric-1s-h100-session14-*.csv);
-#   hold     call_integrators.sh's hold part (HOLD_DIR, HOLD_STEPS, HOLD_SHARE; the binaries of OLD).
+#   ab2      SPHERIC (verlet) in OLD against B only (a second round of changes);
+#   lanes    the new binary's SPHERIC (verlet) with each of LANES_SETS (threads per particle and per wall);
+#   hold     call_hold_and_collapse.sh's hold part (HOLD_DIR, HOLD_STEPS, HOLD_SHARE; the binaries of HOLD_B, default B).
 #   B=devbin/cc16 OLD=devbin/cc15 PARTS="tests ab skin spheric" validation/device/call_lists.sh
 set -uo pipefail
 T0=$(date +%s)
@@ -48,6 +50,20 @@ for part in $PARTS; do
         AB_BUILDS="before=$OLD after=$B" validation/device/ab_binaries.sh > res/ab-collapse.log 2>&1
       log "ab collapse rc $?"
       cat "$OUT/ab/summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
+    ab2)
+      mkdir -p "$OUT/ab2"
+      OUT="$OUT/ab2" AB_STEPS="${AB_STEPS:-300}" AB_CASES="$SP" AB_BUILDS="before=$OLD:$V after=$B:$V" \
+        validation/device/ab_binaries.sh > res/ab2.log 2>&1
+      log "ab2 rc $?"
+      cat "$OUT/ab2/summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
+    lanes)
+      mkdir -p "$OUT/lanes"
+      builds=""; for kv in ${LANES_SETS:-gpu.lanes=1 gpu.lanes=4 gpu.wall_lanes=2 gpu.wall_lanes=4 gpu.wall_lanes=16}; do
+        builds="$builds ${kv#gpu.}=$B:$V,$kv"; done
+      OUT="$OUT/lanes" AB_STEPS="${AB_STEPS:-300}" AB_CASES="$SP" AB_BUILDS="$builds" \
+        validation/device/ab_binaries.sh > res/lanes.log 2>&1
+      log "lanes rc $?"
+      cat "$OUT/lanes/summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
     skin)
       mkdir -p "$OUT/skin"
       builds=""; for s in ${SKINS:-0.05 0.15 0.2}; do builds="$builds skin$s=$B:$V,sph.cell_skin=$s"; done
@@ -66,11 +82,11 @@ for part in $PARTS; do
       cp runs/spheric-verlet/diagnostics.csv "$OUT/spheric-verlet-diagnostics.csv" 2>/dev/null
       cp res/spheric-verlet.log "$OUT/" 2>/dev/null ;;
     hold)
-      OUT="$OUT" B="$OLD" BUDGET=$(( BUDGET - $(now) )) PARTS=hold HOLD_DIR="${HOLD_DIR:-runs-hold/deposit-6mm-237}" \
+      OUT="$OUT" B="${HOLD_B:-$B}" BUDGET=$(( BUDGET - $(now) )) PARTS=hold HOLD_DIR="${HOLD_DIR:-runs-hold/deposit-6mm-237}" \
         HOLD_STEPS="${HOLD_STEPS:-2000000}" HOLD_SHARE="${HOLD_SHARE:-470}" \
         validation/device/call_hold_and_collapse.sh > res/hold-call.log 2>&1
       log "hold rc $?" ;;
-    *) log "unknown part '$part' (tests, ab, skin, spheric, hold)" ;;
+    *) log "unknown part '$part' (tests, ab, ab2, lanes, skin, spheric, hold)" ;;
   esac
 done
 log "done in $(now) s"

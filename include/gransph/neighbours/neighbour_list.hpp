@@ -25,10 +25,42 @@ namespace detail {
 /// which made the build cost ~3x a force pass in 3D (docs/performance.md, session 13). Rows are a multiple long.
 constexpr index_t kListChunk = 8;
 
+/// Calls fn(b, r, r2) for the candidates of type 0 (the moving particles) within `cutoff2` of xa, cell by cell in the
+/// order of the cell walk (the row ranges visit the same cells in the same order). The sort key (cell, type, id) puts
+/// a cell's moving particles before its walls, so each cell's loop stops at its first wall, and a cell that starts
+/// with one costs a table and a type load: a wall far from the water walks no candidate at all.
+template <int D, class Fn>
+GRANSPH_INLINE void for_each_moving_candidate(const CellGrid<D, real>& g, const index_t* cell_start,
+                                              const index_t* cell_end, const std::uint8_t* type,
+                                              const Vec<D, real>* pos, const Vec<D, real>& xa, real cutoff2, Fn& fn) {
+  int ca[D];
+  for (int a = 0; a < D; ++a) ca[a] = g.coord(xa[a], a);
+  const int w = 2 * g.reach + 1;
+  const int ncomb = (D == 2) ? w * w : w * w * w;
+  for (int k = 0; k < ncomb; ++k) {
+    const int o[3] = {k % w - g.reach, (k / w) % w - g.reach, (D == 3) ? k / (w * w) - g.reach : 0};
+    int c[D];
+    bool inside = true;
+    for (int a = 0; a < D; ++a) {
+      c[a] = ca[a] + o[a];
+      if (c[a] < 0 || c[a] >= g.n[a]) {
+        if (g.is_periodic(a)) c[a] = (c[a] + g.n[a]) % g.n[a];
+        else inside = false;
+      }
+    }
+    if (!inside) continue;
+    const index_t cell = g.linear(c);
+    const index_t s = cell_start[cell];
+    if (s == kEmptyCell) continue;
+    const index_t e = cell_end[cell];
+    for (index_t b = s; b < e && type[b] == 0; ++b) visit_candidate(g, pos, xa, cutoff2, fn, b);
+  }
+}
+
 /// Fills row a with the particles of the cell walk within `cutoff2` of particle a (a itself included, as in the
 /// walk); counts all of them, so that a row longer than the capacity (a multiple of kListChunk) is seen.
 /// With `wall_types`, the row of a particle whose type is not 0 (a wall) keeps only the candidates of type 0 (the
-/// moving particles), in the same order.
+/// moving particles), in the same order, and its walk skips the rest (for_each_moving_candidate).
 template <int D>
 struct FillNeighbourList {
   CellGrid<D, real> grid;
@@ -43,15 +75,18 @@ struct FillNeighbourList {
   GRANSPH_HD void operator()(index_t a) const {
     index_t c = 0;
     index_t* row = index + static_cast<std::size_t>(a) * capacity;
-    const bool moving_only = wall_types && wall_types[a] != 0;
     // The last kListChunk entries, newest in e7: a shift instead of an indexed write keeps them in registers.
     index_t e0 = 0, e1 = 0, e2 = 0, e3 = 0, e4 = 0, e5 = 0, e6 = 0, e7 = 0;
-    for_each_neighbour(grid, cell_start, cell_end, pos, pos[a], cutoff2, [&](index_t b, const Vec<D, real>&, real) {
-      if (moving_only && wall_types[b] != 0) return;
+    auto keep = [&](index_t b, const Vec<D, real>&, real) {
       e0 = e1; e1 = e2; e2 = e3; e3 = e4; e4 = e5; e5 = e6; e6 = e7; e7 = b;
       ++c;
       if (c % kListChunk == 0 && c <= capacity) store_chunk(row + (c - kListChunk), e0, e1, e2, e3, e4, e5, e6, e7);
-    });
+    };
+    if (wall_types && wall_types[a] != 0) {
+      for_each_moving_candidate(grid, cell_start, cell_end, wall_types, pos, pos[a], cutoff2, keep);
+    } else {
+      for_each_neighbour(grid, cell_start, cell_end, pos, pos[a], cutoff2, keep);
+    }
     // The partial chunk at the end: its r entries are the newest r, written newest (e7) first, shifting down.
     const index_t r = c % kListChunk;
     if (c <= capacity) {
