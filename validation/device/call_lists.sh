@@ -12,6 +12,8 @@
 #   spheric  SPHERIC to SPHERIC_T_END s with verlet in the new binary (probes every 5 ms): the rebuilds over a whole
 #            run and the accuracy against session 14's series (benchmarks/results/spheric-1s-h100-session14-*.csv);
 #   ab2      SPHERIC (verlet) in OLD against B only (a second round of changes);
+#   abx      ABX_CASES against ABX_BUILDS (ab_binaries.sh's forms; default SPHERIC, verlet, OLD against B); abx2
+#            reads ABX2_CASES and ABX2_BUILDS, and so on;
 #   lanes    the new binary's SPHERIC (verlet) with each of LANES_SETS (threads per particle and per wall);
 #   hold     call_hold_and_collapse.sh's hold part (HOLD_DIR, HOLD_STEPS, HOLD_SHARE; the binaries of HOLD_B, default B).
 #   B=devbin/cc16 OLD=devbin/cc15 PARTS="tests ab skin spheric" validation/device/call_lists.sh
@@ -56,6 +58,15 @@ for part in $PARTS; do
         validation/device/ab_binaries.sh > res/ab2.log 2>&1
       log "ab2 rc $?"
       cat "$OUT/ab2/summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
+    abx*)
+      # any cases against any builds: ABX_CASES ("case:k=v,k=v;case:..."), ABX_BUILDS (ab_binaries.sh's AB_BUILDS);
+      # a part abx2 reads ABX2_CASES and ABX2_BUILDS, and so on
+      tag=$(echo "$part" | tr a-z A-Z); cv="${tag}_CASES"; bv="${tag}_BUILDS"
+      mkdir -p "$OUT/$part"
+      OUT="$OUT/$part" AB_STEPS="${AB_STEPS:-300}" AB_CASES="${!cv:-$SP}" AB_BUILDS="${!bv:-before=$OLD:$V after=$B:$V}" \
+        validation/device/ab_binaries.sh > "res/$part.log" 2>&1
+      log "$part rc $?"
+      cat "$OUT/$part/summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
     lanes)
       mkdir -p "$OUT/lanes"
       builds=""; for kv in ${LANES_SETS:-gpu.lanes=1 gpu.lanes=4 gpu.wall_lanes=2 gpu.wall_lanes=4 gpu.wall_lanes=16}; do
@@ -86,7 +97,7 @@ for part in $PARTS; do
         HOLD_STEPS="${HOLD_STEPS:-2000000}" HOLD_SHARE="${HOLD_SHARE:-470}" \
         validation/device/call_hold_and_collapse.sh > res/hold-call.log 2>&1
       log "hold rc $?" ;;
-    *) log "unknown part '$part' (tests, ab, ab2, lanes, skin, spheric, hold)" ;;
+    *) log "unknown part '$part' (tests, ab, ab2, abx, lanes, skin, spheric, hold)" ;;
   esac
 done
 log "done in $(now) s"
