@@ -25,16 +25,18 @@ struct EosPressure {
       pa = eos.pressure(p.rho[a]);
       p.pressure[a] = pa;
     }
-    if (pair) pair[a] = FluidPairState<D>::make(wall ? -p.mass[a] : p.mass[a], p.rho[a], pa, p.vel[a]);
+    if (pair) pair[a] = FluidPairState<D>::make(p.pos[a], wall ? -p.mass[a] : p.mass[a], p.rho[a], pa, p.vel[a]);
   }
 };
 
-/// Neighbour b's record: from the packed records, or field by field (the same values).
+/// Neighbour b's record: from the packed records, or field by field (the same values; a caller that does not read
+/// the position lets the compiler drop its load).
 template <int D>
 GRANSPH_INLINE FluidPairState<D> fluid_pair_state_of(const ParticleView<D>& p, const FluidPairState<D>* pair,
                                                      index_t b) {
   if (pair) return pair[b];
-  return FluidPairState<D>::make(p.type[b] == static_cast<std::uint8_t>(ParticleType::wall) ? -p.mass[b] : p.mass[b],
+  return FluidPairState<D>::make(p.pos[b],
+                                 p.type[b] == static_cast<std::uint8_t>(ParticleType::wall) ? -p.mass[b] : p.mass[b],
                                  p.rho[b], p.pressure[b], p.vel[b]);
 }
 

@@ -77,9 +77,8 @@ struct FluidRates {
     }
     const real pa_rho2 = pa / (rhoa * rhoa);
     const real mua = rhoa * m.nu;
-    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
+    auto pair_terms = [&](index_t b, const FluidPairState<D>& nb, const Vec<D, real>& r, real r2) {
       if (b == a) return;
-      const FluidPairState<D> nb = fluid_pair_state_of(p, pair, b);  // one record per neighbour (pair_state.cuh)
       const bool wall_b = nb.wall();
       const real rr = sqrt(r2);
       const real F = W.F(rr);
@@ -112,7 +111,16 @@ struct FluidRates {
           acc_d -= gw * (mb * pi_ab);
         }
       }
-    });
+    };
+    if (list.index && pair) {
+      // The records carry the positions: one record load per candidate (pair_state.cuh).
+      for_each_listed_record(grid, list, pair, xa, a, s * s, L, pair_terms);
+    } else {
+      for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
+                            [&](index_t b, const Vec<D, real>& r, real r2) {
+                              pair_terms(b, fluid_pair_state_of(p, pair, b), r, r2);  // the same values, field by field
+                            });
+    }
     drho = lane_sum(L, drho);
     acc = lane_sum(L, acc);
     acc += m.gravity;

@@ -28,13 +28,17 @@ struct alignas(16) PairState {
   GRANSPH_INLINE real mass() const { return m < real(0) ? -m : m; }
 };
 
-/// The single-phase fluid's record (FluidRates, AdamiWallState): mass (negative for walls), density, pressure,
-/// velocity, and the two quotients of the pair sums that depend on b alone, p/rho^2 and |m|/rho, computed once per
-/// particle instead of once per pair (the same IEEE operations, so the sums keep their bits); 32 B in 2D and 3D in
-/// float. Written by EosPressure for every particle; AdamiWallState rewrites an Adami wall's density and pressure
-/// (and the quotients) with set_state.
+/// The single-phase fluid's record (FluidRates, AdamiWallState): position, mass (negative for walls), density,
+/// pressure, velocity, and the two quotients of the pair sums that depend on b alone, p/rho^2 and |m|/rho, computed
+/// once per particle instead of once per pair (the same IEEE operations, so the sums keep their bits); 48 B in 2D and
+/// 3D in float. The position comes first so that the Verlet-list loop (for_each_listed_record) reads a candidate's
+/// position and the rest in one go: one wide load after the row's index instead of a position load, the distance test
+/// and then the record (a dependent load fewer per candidate). Written by EosPressure for every particle after the
+/// step's drift and sort; AdamiWallState rewrites an Adami wall's density and pressure (and the quotients) with
+/// set_state.
 template <int D>
 struct alignas(16) FluidPairState {
+  Vec<D, real> x;  ///< position (a copy of pos: the distance test gives the same r to the bit)
   real m;       ///< mass, negative for wall particles
   real rho;     ///< density
   real p;       ///< pressure
@@ -43,9 +47,11 @@ struct alignas(16) FluidPairState {
   Vec<D, real> v;  ///< velocity (walls: the wall's own; the no-slip ghost is read apart)
   GRANSPH_INLINE bool wall() const { return m < real(0); }
   GRANSPH_INLINE real mass() const { return m < real(0) ? -m : m; }
-  /// The record of a particle of mass `mass` (negative for walls), density rho, pressure pr and velocity vel.
-  static GRANSPH_INLINE FluidPairState make(real mass, real density, real pr, const Vec<D, real>& vel) {
+  /// The record of a particle at `pos` of mass `mass` (negative for walls), density rho, pressure pr and velocity vel.
+  static GRANSPH_INLINE FluidPairState make(const Vec<D, real>& pos, real mass, real density, real pr,
+                                            const Vec<D, real>& vel) {
     FluidPairState s;
+    s.x = pos;
     s.m = mass;
     s.v = vel;
     s.set_state(density, pr, mass < real(0) ? -mass : mass);

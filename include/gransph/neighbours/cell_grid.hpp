@@ -250,4 +250,23 @@ GRANSPH_INLINE void for_each_neighbour_of(const CellGrid<D, T>& g, const index_t
   detail::for_each_neighbour_dispatch(g, cell_start, cell_end, pos, xa, support2, fn, lanes.lane, lanes.size);
 }
 
+/// The Verlet-list loop over particle records that carry their position (`rec[b].x`, a copy of pos[b], as in
+/// kernels/pair_state.cuh): each candidate's record is loaded whole, then tested, so a candidate costs the row's index
+/// and one record load instead of the position, the test and then the record. Calls fn(b, rec[b], r_ab, r2) for the
+/// candidates within the support, the same pairs with the same r as for_each_neighbour_of over the list; a candidate
+/// beyond the support (the skin) costs its whole record.
+template <int D, class T, class Rec, class Fn>
+GRANSPH_INLINE void for_each_listed_record(const CellGrid<D, T>& g, const NeighbourListView& list, const Rec* rec,
+                                           const Vec<D, T>& xa, index_t a, T support2, const Lanes& lanes, Fn&& fn) {
+  const index_t* row = list.index + static_cast<std::size_t>(a) * list.capacity;
+  const index_t count = list.count[a];
+  for (index_t k = static_cast<index_t>(lanes.lane); k < count; k += static_cast<index_t>(lanes.size)) {
+    const index_t b = row[k];
+    const Rec nb = rec[b];
+    const Vec<D, T> r = g.displacement(xa, nb.x);
+    const T r2 = norm2(r);
+    if (r2 < support2) fn(b, nb, r, r2);
+  }
+}
+
 }  // namespace gransph
