@@ -57,6 +57,9 @@ struct AdamiWallState {
   bool no_tension;
   FluidPairState<D>* pair = nullptr;  ///< records (EosPressure); this wall's density and pressure are rewritten
   NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
+  /// The walls' rows hold fluid neighbours only (Numerics::wall_rows_fluid_only): with the records, the loop reads
+  /// each candidate's record whole (position included) and needs no type test.
+  bool rows_fluid_only = false;
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     if (p.type[a] != static_cast<std::uint8_t>(ParticleType::wall)) return;
     const Vec<D, real> xa = p.pos[a];
@@ -64,17 +67,25 @@ struct AdamiWallState {
     real sw = 0, spw = 0;
     Vec<D, real> srw = Vec<D, real>::zero(), svw = Vec<D, real>::zero();
     const real s = kernel.support();
-    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
-      // The type first: other walls' records are being rewritten by this pass (their rho and p), so a wall
-      // neighbour's record must not be read at all.
-      if (p.type[b] == static_cast<std::uint8_t>(ParticleType::wall)) return;
-      const FluidPairState<D> nb = fluid_pair_state_of(p, pair, b);
+    auto add = [&](const FluidPairState<D>& nb, const Vec<D, real>& r, real r2) {
       const real w = kernel.W(sqrt(r2));
       sw += w;
       spw += nb.p * w;
       srw += r * (nb.rho * w);
       svw += nb.v * w;
-    });
+    };
+    if (rows_fluid_only && list.index && pair) {
+      // Only fluid records are read, and this pass rewrites walls' records only: no race (same sums, same order).
+      for_each_listed_record(grid, list, pair, xa, a, s * s, L,
+                             [&](index_t, const FluidPairState<D>& nb, const Vec<D, real>& r, real r2) { add(nb, r, r2); });
+    } else {
+      for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
+        // The type first: other walls' records are being rewritten by this pass (their rho and p), so a wall
+        // neighbour's record must not be read at all.
+        if (p.type[b] == static_cast<std::uint8_t>(ParticleType::wall)) return;
+        add(fluid_pair_state_of(p, pair, b), r, r2);
+      });
+    }
     sw = lane_sum(L, sw);
     spw = lane_sum(L, spw);
     srw = lane_sum(L, srw);

@@ -103,6 +103,18 @@ TEST(DamBreak, NeighbourListGivesTheSameState) {
   });
 }
 
+// Walls' rows with their fluid neighbours only (sph.wall_rows_fluid_only) against whole rows, one lane per particle
+// and per wall: the same bits. With them, the Adami pass reads its candidates' records whole, without a type test
+// (AdamiWallState::rows_fluid_only); with whole rows it tests the type first. The same pairs in the same order.
+TEST(DamBreak, WallRowsFluidOnlyGiveTheSameState) {
+  Numerics with, without;
+  with.lanes = without.lanes = 1;
+  with.wall_lanes = without.wall_lanes = 1;
+  with.wall_rows_fluid_only = true;
+  without.wall_rows_fluid_only = false;
+  expect_same_surge(with, without, [](auto& a, auto&) { EXPECT_GT(a.neighbour_list_capacity(), index_t(20)); });
+}
+
 namespace {
 /// Pairs closer than the support at the present positions that the solver's neighbour lists do not hold: the cell
 /// walk (which tolerates twice the displacement the skin rule allows) finds every pair, and each must be in the row

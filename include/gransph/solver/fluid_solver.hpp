@@ -458,7 +458,8 @@ class FluidSolver {
       for_walls(walls_, num_, n_, "adami_wall_state",
                 kernels::AdamiWallState<D>{v, grid_, nb_.cell_start(), nb_.cell_end(),
                                            SmoothingKernel<D, real>(model_.kernel, model_.h), model_.eos,
-                                           model_.gravity, num_.wall_no_tension, pair_.data(), nb_.list()});
+                                           model_.gravity, num_.wall_no_tension, pair_.data(), nb_.list(),
+                                           nb_.wall_rows_fluid_only()});
     }
   }
   void compute_rates() {

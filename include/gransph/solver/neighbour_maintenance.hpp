@@ -98,6 +98,8 @@ class NeighbourMaintenance {
   const index_t* cell_end() const { return ns_.cell_end(); }
   /// The Verlet lists for the neighbour loops (for_each_neighbour_of); empty (walk the cells) when not in use.
   NeighbourListView list() const { return use_list_ ? list_.view() : NeighbourListView{}; }
+  /// True when the lists are in use and a wall's row holds its moving (fluid, mixture) neighbours only.
+  bool wall_rows_fluid_only() const { return use_list_ && wall_rows_fluid_only_; }
   /// Row length of the lists (0 when not in use).
   index_t list_capacity() const { return use_list_ ? list_.capacity() : 0; }
   std::uint64_t builds() const { return ns_.builds(); }
