@@ -69,8 +69,10 @@ for part in $PARTS; do
       cat "$OUT/$part/summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
     lanes)
       mkdir -p "$OUT/lanes"
+      # the label is the setting without its '=' (ab_binaries.sh splits a build at the first '=': session 16's call
+      # lost the sweep to labels like "lanes=1")
       builds=""; for kv in ${LANES_SETS:-gpu.lanes=1 gpu.lanes=4 gpu.wall_lanes=2 gpu.wall_lanes=4 gpu.wall_lanes=16}; do
-        builds="$builds ${kv#gpu.}=$B:$V,$kv"; done
+        lbl="${kv#gpu.}"; builds="$builds ${lbl//=/}=$B:$V,$kv"; done
       OUT="$OUT/lanes" AB_STEPS="${AB_STEPS:-300}" AB_CASES="$SP" AB_BUILDS="$builds" \
         validation/device/ab_binaries.sh > res/lanes.log 2>&1
       log "lanes rc $?"
