@@ -77,7 +77,9 @@ struct AdamiWallState {
     if (rows_fluid_only && list.index && pair) {
       // Only fluid records are read, and this pass rewrites walls' records only: no race (same sums, same order).
       for_each_listed_record(grid, list, pair, xa, a, s * s, L,
-                             [&](index_t, const FluidPairState<D>& nb, const Vec<D, real>& r, real r2) { add(nb, r, r2); });
+                             [&](index_t, const FluidPairState<D>& nb, const Vec<D, real>& r, real r2) {
+                               add(nb, r, r2);
+                             });
     } else {
       for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
         // The type first: other walls' records are being rewritten by this pass (their rho and p), so a wall

@@ -105,12 +105,12 @@ GRANSPH_INLINE void visit_range(const CellGrid<D, T>& g, const Vec<D, T>* pos, c
     visit_candidate(g, pos, xa, support2, fn, b);
 }
 
-/// The neighbour loop over the (2R + 1)^D cells around the cell coordinate ca; inside each cell it visits the
-/// particles first, first + stride, ... (a team's lane; 0 and 1 for the whole cell).
-template <int R, int D, class T, class Fn, class First, class Stride>
-GRANSPH_INLINE void for_each_neighbour_within(const CellGrid<D, T>& g, const index_t* cell_start,
-                                              const index_t* cell_end, const Vec<D, T>* pos, const Vec<D, T>& xa,
-                                              const int* ca, T support2, Fn& fn, First first, Stride stride) {
+/// Calls visit(s, e) with the sorted particle range [s, e) of each non-empty cell among the (2R + 1)^D around the
+/// cell coordinate ca, in the order of the per-cell walk (x fastest); periodic axes wrap, cells beyond a closed
+/// boundary are skipped.
+template <int R, int D, class T, class Visit>
+GRANSPH_INLINE void for_each_cell_around(const CellGrid<D, T>& g, const index_t* cell_start, const index_t* cell_end,
+                                         const int* ca, Visit&& visit) {
   constexpr int W = 2 * R + 1;
   constexpr int ncomb = (D == 2) ? W * W : W * W * W;
   for (int k = 0; k < ncomb; ++k) {
@@ -131,9 +131,18 @@ GRANSPH_INLINE void for_each_neighbour_within(const CellGrid<D, T>& g, const ind
     const index_t cell = g.linear(c);
     const index_t s = cell_start[cell];
     if (s == kEmptyCell) continue;
-    const index_t e = cell_end[cell];
-    visit_range(g, pos, xa, support2, fn, s, e, first, stride);
+    visit(s, cell_end[cell]);
   }
+}
+
+/// The neighbour loop over the (2R + 1)^D cells around the cell coordinate ca; inside each cell it visits the
+/// particles first, first + stride, ... (a team's lane; 0 and 1 for the whole cell).
+template <int R, int D, class T, class Fn, class First, class Stride>
+GRANSPH_INLINE void for_each_neighbour_within(const CellGrid<D, T>& g, const index_t* cell_start,
+                                              const index_t* cell_end, const Vec<D, T>* pos, const Vec<D, T>& xa,
+                                              const int* ca, T support2, Fn& fn, First first, Stride stride) {
+  for_each_cell_around<R>(g, cell_start, cell_end, ca,
+                          [&](index_t s, index_t e) { visit_range(g, pos, xa, support2, fn, s, e, first, stride); });
 }
 /// The same visit with the 2R + 1 cells of each row along x taken as one range of particles: the cells of a row are
 /// consecutive in the linear index, hence in the sorted order, so the range from the first particle of the row's

@@ -35,26 +35,11 @@ GRANSPH_INLINE void for_each_moving_candidate(const CellGrid<D, real>& g, const 
                                               const Vec<D, real>* pos, const Vec<D, real>& xa, real cutoff2, Fn& fn) {
   int ca[D];
   for (int a = 0; a < D; ++a) ca[a] = g.coord(xa[a], a);
-  const int w = 2 * g.reach + 1;
-  const int ncomb = (D == 2) ? w * w : w * w * w;
-  for (int k = 0; k < ncomb; ++k) {
-    const int o[3] = {k % w - g.reach, (k / w) % w - g.reach, (D == 3) ? k / (w * w) - g.reach : 0};
-    int c[D];
-    bool inside = true;
-    for (int a = 0; a < D; ++a) {
-      c[a] = ca[a] + o[a];
-      if (c[a] < 0 || c[a] >= g.n[a]) {
-        if (g.is_periodic(a)) c[a] = (c[a] + g.n[a]) % g.n[a];
-        else inside = false;
-      }
-    }
-    if (!inside) continue;
-    const index_t cell = g.linear(c);
-    const index_t s = cell_start[cell];
-    if (s == kEmptyCell) continue;
-    const index_t e = cell_end[cell];
+  auto moving = [&](index_t s, index_t e) {
     for (index_t b = s; b < e && type[b] == 0; ++b) visit_candidate(g, pos, xa, cutoff2, fn, b);
-  }
+  };
+  if (g.reach == 2) for_each_cell_around<2>(g, cell_start, cell_end, ca, moving);
+  else for_each_cell_around<1>(g, cell_start, cell_end, ca, moving);
 }
 
 /// Fills row a with the particles of the cell walk within `cutoff2` of particle a (a itself included, as in the

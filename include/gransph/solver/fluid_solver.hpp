@@ -62,7 +62,8 @@ struct Numerics {
   int wall_list = -1;  ///< 1: wall passes over the wall list; 0: over all particles (the reference); -1: auto
   /// The pressure pass (single-phase) or the state pass (two-phase) packs what the neighbour loops read of a
   /// neighbour into one record per particle (kernels/pair_state.cuh; same results; in float 48 B more per particle,
-  /// the position included, and 48 B in two-phase 3D, about twice that in double); false reads the fields one by one. Used on the CPU too.
+  /// the position included; two-phase 32 B in 2D and 48 B in 3D; about twice that in double); false reads the fields
+  /// one by one. Used on the CPU too.
   bool pair_records = true;
   /// With a fixed dt, steps between evaluations of the adaptive limit (only reported then: one reduction and one
   /// host round trip saved on the others).
