@@ -39,8 +39,9 @@ class ColumnCollapseProblem : public Problem {
     declare_engine_parameters(p, 4.0, 0.1);
     p.add_string("scene.configuration", "loose",
                  "loose (h 4.8 cm, mean phi_s 0.550) or dense (h 4.2 cm, mean phi_s 0.599); sets scene.column_height, "
-                 "scene.mean_phi and granular.chi unless they are given",
-                 {"loose", "dense"});
+                 "scene.mean_phi and granular.chi unless they are given. water: the flume's water at rest with no "
+                 "column (the same walls and free surface), to see whether the water alone stays at rest",
+                 {"loose", "dense", "water"});
     declare_granular_parameters(p, c.material, true);
     p.add_real("scene.flume_length", c.flume_length, "m", "flume length", 1e-3);
     p.add_real("scene.water_depth", c.water_depth, "m", "liquid depth H", 1e-3);
@@ -93,6 +94,14 @@ class ColumnCollapseProblem : public Problem {
       throw std::invalid_argument("scene.slab_columns is set, but scene.dim = 2: the slab's width exists only in 3D "
                                   "(add --scene.dim 3)");
     if (p.integer("scene.dim") == 3) check_periodic_particles(p, "scene.slab_columns", "y", c.slab_columns, c.dp);
+    if (which == "water") {
+      if (!p.is_default("scene.column_height") || !p.is_default("scene.mean_phi"))
+        throw std::invalid_argument("scene.configuration water has no column: drop scene.column_height and "
+                                    "scene.mean_phi");
+      c.column_height = 0;
+      c.fit_chi = false;
+      return c;
+    }
     if (c.column_height >= c.water_depth) throw std::invalid_argument("scene.column_height must be below scene.water_depth");
     if (c.column_width >= c.flume_length) throw std::invalid_argument("scene.column_width must be below scene.flume_length");
     if (3 * c.dp > c.column_width || 3 * c.dp > c.column_height)
@@ -112,6 +121,10 @@ class ColumnCollapseProblem : public Problem {
     chi_ = built.chi;
     GranularMaterial fitted = c.material;
     fitted.chi = built.chi;
+    if (c.configuration == "water") {
+      std::printf("column collapse (water): the flume's water at rest, no column\n");
+      return built.scene;
+    }
     check_initial_packing((c.material.rho_s - c.material.rho_f) * c.g * c.column_height, fitted,
                           "the " + c.configuration + " column (scene.column_height = " + std::to_string(c.column_height) +
                               " m, chi " + (c.fit_chi ? "fitted to scene.mean_phi" : "= granular.chi") + ")");
@@ -237,6 +250,10 @@ class ColumnCollapseProblem : public Problem {
     const auto h = s.snapshot();
     const auto phi = s.solid_fraction();
     const double thr = p.real("measure.phi_threshold");
+    if (c.configuration == "water") {
+      out << "column collapse (water, no column): at t = " << s.time() << " s\n";
+      return;
+    }
     out << "column collapse (" << c.configuration << ", c1K = " << c.material.c1K << ", chi = " << chi_
         << "): at t = " << s.time() << " s the front is at x = " << collapse_front(h, phi, thr)
         << " m and the height at the wall is " << collapse_height(h, phi, thr, p.real("measure.wall_band"))

@@ -345,6 +345,38 @@ Case<D> with_rows(Case<D> c) {
   c.rows = true;
   return c;
 }
+/// Adds clusters of particles outside the grid's closed axes, up to ~3 supports beyond the domain (past the grid's
+/// extra cells, so the search clamps them into its edge cells): the pruned rows (cell_grid.hpp) must still find
+/// their pairs, with each other and with the particles inside.
+template <int D>
+Case<D> with_outliers(Case<D> c, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 24; ++k) {
+    Vec<D, real> centre;
+    for (int a = 0; a < D; ++a) centre[a] = real(c.lo[a] + u(rng) * (c.hi[a] - c.lo[a]));
+    const int a = k % D;
+    if ((c.periodic >> a) & 1u) continue;
+    const double out = (0.1 + 3.0 * u(rng)) * c.support;
+    centre[a] = real(k % 2 ? c.hi[a] + out : c.lo[a] - out);
+    for (int m = 0; m < 4; ++m) {
+      Vec<D, real> x = centre;
+      for (int b = 0; b < D; ++b) x[b] = real(x[b] + (u(rng) - 0.5) * c.support);
+      for (int b = 0; b < D; ++b)
+        if ((c.periodic >> b) & 1u) x = c.hi[b] > x[b] && x[b] >= c.lo[b] ? x : Vec<D, real>(centre);
+      c.pos.push_back(x);
+    }
+  }
+  return c;
+}
+TEST(NeighbourSearch, RowRangesWithParticlesOutsideTheGrid2D) {
+  check_against_brute_force(with_rows(with_outliers(make_case<2>(36, 0u, 600), 1)));
+  check_against_brute_force(with_rows(with_outliers(make_case<2>(37, 2u, 600, 2), 2)));
+}
+TEST(NeighbourSearch, RowRangesWithParticlesOutsideTheGrid3DHalfCells) {
+  check_against_brute_force(with_rows(with_outliers(make_case<3>(38, 0u, 1200, 2), 3)));
+  check_against_brute_force(with_rows(with_outliers(make_case<3>(39, 1u, 1200, 2), 4)), 0.1, 11, true);
+}
 TEST(NeighbourSearch, RowRanges2DOpen) { check_against_brute_force(with_rows(make_case<2>(31, 0u, 800))); }
 TEST(NeighbourSearch, RowRanges2DPeriodicXY) { check_against_brute_force(with_rows(make_case<2>(32, 3u, 800))); }
 TEST(NeighbourSearch, RowRanges3DPeriodicX) { check_against_brute_force(with_rows(make_case<3>(33, 1u, 1500))); }

@@ -144,50 +144,110 @@ GRANSPH_INLINE void for_each_neighbour_within(const CellGrid<D, T>& g, const ind
   for_each_cell_around<R>(g, cell_start, cell_end, ca,
                           [&](index_t s, index_t e) { visit_range(g, pos, xa, support2, fn, s, e, first, stride); });
 }
-/// The same visit with the 2R + 1 cells of each row along x taken as one range of particles: the cells of a row are
+/// Margin by which the row pruning below widens its bounds, so that round-off in a particle's cell coordinate can
+/// never drop a candidate within the support: a thousandth of a cell plus a few ulps of the coordinates.
+template <class T>
+GRANSPH_INLINE T prune_guard(T cell, T x, T origin) {
+  constexpr T ulp = sizeof(T) == 4 ? T(1.2e-7) : T(2.3e-16);
+  return T(1e-3) * cell + T(8) * ulp * (fabs(x) + fabs(origin));
+}
+
+/// The same visit with the cells of each row along x taken as one range of particles: the cells of a row are
 /// consecutive in the linear index, hence in the sorted order, so the range from the first particle of the row's
 /// first non-empty cell to the end of its last one holds exactly the row's particles, in the order of the per-cell
 /// loop (the same sums). One inner loop per row (3^(D-1) instead of 3^D): fewer restarts of the dependent chain of
 /// table and position loads, and a team's lanes share a longer range. A row that wraps around a periodic x axis is
 /// two runs, in the same order as above.
+///
+/// Each row is pruned to what the support can reach from xa: a row whose slab (its y, z extent) lies farther than
+/// the support is skipped, and the others keep only the x cells within sqrt(support^2 - gap_y^2 - gap_z^2) of xa,
+/// all of it widened by the window's margin over the support (the particles' allowed drift from their cells). The
+/// cells dropped hold no particle within the support, so the pairs and their order are those of the whole window
+/// (one lane gives the same bits); only a team's lanes may split a row differently. In 3D when the support spans the
+/// window (the list build: support = 2 cells) this visits ~84 of the 125 cells on average (2D: ~21.6 of 25). Along x the edge cells of a
+/// closed axis, which also hold the particles clamped into them from outside the grid, reach outwards.
 template <int R, int D, class T, class Fn, class First, class Stride>
 GRANSPH_INLINE void for_each_neighbour_rows(const CellGrid<D, T>& g, const index_t* cell_start,
                                             const index_t* cell_end, const Vec<D, T>* pos, const Vec<D, T>& xa,
                                             const int* ca, T support2, Fn& fn, First first, Stride stride) {
   constexpr int W = 2 * R + 1;
   constexpr int nrows = (D == 2) ? W : W * W;
-  // The x cells of a row as one or (wrapping around a periodic axis) two runs of consecutive cells, in the order
-  // of the per-cell loop; one call site of fn, so that it is inlined once.
   const int n0 = g.n[0];
-  int run0[2], run1[2], nruns = 1;
-  run0[0] = ca[0] - R;
-  run1[0] = ca[0] + R;
-  if (!g.is_periodic(0)) {
-    if (run0[0] < 0) run0[0] = 0;
-    if (run1[0] > n0 - 1) run1[0] = n0 - 1;
-  } else if (run0[0] < 0) {
-    nruns = 2;
-    run0[1] = 0;
-    run1[1] = run1[0];
-    run0[0] += n0;
-    run1[0] = n0 - 1;
-  } else if (run1[0] >= n0) {
-    nruns = 2;
-    run0[1] = 0;
-    run1[1] = run1[0] - n0;
-    run1[0] = n0 - 1;
+  const bool periodic_x = g.is_periodic(0);
+  // The window of 2R + 1 cells is correct while no particle has left its cell (as sorted) by more than the window's
+  // margin over the support, R cell - support, along any axis (the skin: the passes between two rebuilds walk
+  // stale cells). The pruning keeps that margin too, so that it finds whatever the whole window finds.
+  const T support = sqrt(support2);
+  T widen[D];
+  for (int a = 0; a < D; ++a) {
+    const T margin = T(R) * g.cell[a] - support;
+    widen[a] = prune_guard(g.cell[a], xa[a], g.origin[a]) + (margin > T(0) ? margin : T(0));
   }
   for (int k = 0; k < nrows; ++k) {
     int c[D];
     bool inside = true;
+    T gap2 = T(0);
     for (int a = 1; a < D; ++a) {
-      c[a] = ca[a] + ((a == 1 ? k % W : k / W) - R);
+      const int o = (a == 1 ? k % W : k / W) - R;
+      c[a] = ca[a] + o;
+      // Distance from xa to the near face of the row's slab along a (0 for the particle's own slab). The near face
+      // is never the open side of an edge cell, and images across a periodic axis lie at least as far
+      // (n >= 2R + 1 cells).
+      if (o != 0) {
+        const T face = g.origin[a] + T(o > 0 ? c[a] : c[a] + 1) * g.cell[a];
+        const T gap = (o > 0 ? face - xa[a] : xa[a] - face) - widen[a];
+        if (gap > T(0)) gap2 += gap * gap;
+      }
       if (c[a] < 0 || c[a] >= g.n[a]) {
         if (g.is_periodic(a)) c[a] = (c[a] + g.n[a]) % g.n[a];
         else inside = false;
       }
     }
-    if (!inside) continue;
+    if (!inside || gap2 >= support2) continue;
+    // The x cells within reach of xa, as offsets from its cell; on a closed axis the coordinates clamp (the edge
+    // cells reach outwards), on a periodic one they do not (positions there are wrapped).
+    const T rx = sqrt(support2 - gap2) + widen[0];
+    const T ulo = (xa[0] - rx - g.origin[0]) / g.cell[0], uhi = (xa[0] + rx - g.origin[0]) / g.cell[0];
+    int lo, hi;
+    if (periodic_x) {
+      lo = static_cast<int>(floor(ulo));
+      hi = static_cast<int>(floor(uhi));
+    } else {
+      lo = g.coord(xa[0] - rx, 0);
+      hi = g.coord(xa[0] + rx, 0);
+    }
+    lo = lo - ca[0] < -R ? ca[0] - R : lo;
+    hi = hi - ca[0] > R ? ca[0] + R : hi;
+    if (lo > hi) continue;
+    // The row's x cells as one or (wrapping around a periodic axis) two runs of consecutive cells, in the order of
+    // the per-cell loop; one call site of fn, so that it is inlined once.
+    int run0[2], run1[2], nruns = 1;
+    run0[0] = lo;
+    run1[0] = hi;
+    if (!periodic_x) {
+      if (run0[0] < 0) run0[0] = 0;
+      if (run1[0] > n0 - 1) run1[0] = n0 - 1;
+    } else if (run0[0] < 0) {
+      nruns = 2;
+      run0[1] = 0;
+      run1[1] = run1[0];
+      run0[0] += n0;
+      run1[0] = n0 - 1;
+      if (run1[1] < 0) {  // the whole reach lies below 0: one run, wrapped
+        nruns = 1;
+        run1[0] = hi + n0;
+      }
+    } else if (run1[0] >= n0) {
+      nruns = 2;
+      run0[1] = 0;
+      run1[1] = run1[0] - n0;
+      run1[0] = n0 - 1;
+      if (run0[0] >= n0) {  // the whole reach lies above n0 - 1: one run, wrapped
+        nruns = 1;
+        run0[0] = lo - n0;
+        run1[0] = hi - n0;
+      }
+    }
     for (int run = 0; run < nruns; ++run) {
       c[0] = run0[run];
       const index_t c0 = g.linear(c);
