@@ -10,6 +10,7 @@ set(GRANSPH_CLI_CASES
     unparsable_value
     dp_larger_than_domain
     slab_errors
+    water_tank
     resume_3d
     unwritable_output
     resume_missing_checkpoint

@@ -299,6 +299,20 @@ class CliCase(unittest.TestCase):
         r = self.run_bin("column_collapse", "--scene.dim", "3", "--scene.slab_columns", "5")
         self.check_bad_input(r, "scene.slab_columns = 5", ">= 10")
 
+    def test_water_tank(self):
+        # scene.configuration water: the flume's water with no column; a column's parameters are refused with it
+        r = self.run_bin("column_collapse", "--scene.configuration", "water", "--scene.column_height", "0.03")
+        self.check_bad_input(r, "scene.configuration water", "scene.column_height")
+        out = self.cwd / "water"
+        r = self.run_bin("column_collapse", "--scene.configuration", "water", "--scene.dp", "0.01",
+                         "--time.max_steps", "10", "--output.frame_interval", "0", "-o", str(out))
+        self.check_rc(r, 0)
+        self.check("water, no column" in r.out, "the water tank's run does not say it has no column", r)
+        if h5py is not None:
+            with h5py.File(out / "checkpoint.h5", "r") as h:
+                self.check(int(h.attrs["particles"]) > 0, "the water tank has no particles", r)
+                self.check(float(abs(h["fields"]["solid_volume"][()]).max()) == 0.0, "the water tank holds grains", r)
+
     def test_unwritable_output(self):
         blocker = self.cwd / "blocker"
         blocker.write_text("a regular file\n")

@@ -15,6 +15,7 @@
 #   abx      ABX_CASES against ABX_BUILDS (ab_binaries.sh's forms; default SPHERIC, verlet, OLD against B); abx2
 #            reads ABX2_CASES and ABX2_BUILDS, and so on;
 #   lanes    the new binary's SPHERIC (verlet) with each of LANES_SETS (threads per particle and per wall);
+#   water    the flume's water at rest (scene.configuration water) with the 6 mm deposit's settings, WATER_SHARE s;
 #   hold     call_hold_and_collapse.sh's hold part (HOLD_DIR, HOLD_STEPS, HOLD_SHARE; the binaries of HOLD_B, default B).
 #   B=devbin/cc16 OLD=devbin/cc15 PARTS="tests ab skin spheric" validation/device/call_lists.sh
 set -uo pipefail
@@ -94,12 +95,26 @@ for part in $PARTS; do
       cp runs/spheric-verlet/probes.csv "$OUT/spheric-verlet.csv" 2>/dev/null
       cp runs/spheric-verlet/diagnostics.csv "$OUT/spheric-verlet-diagnostics.csv" 2>/dev/null
       cp res/spheric-verlet.log "$OUT/" 2>/dev/null ;;
+    water)
+      # the flume's water at rest with no column (scene.configuration water), with the settings of the 6 mm deposit
+      # hold (WATER_CONFIG, a run-config.toml), until WATER_SHARE s of wall; SIGINT then writes a final frame and a
+      # checkpoint; with a checkpoint in WATER_DIR already, it resumes from it
+      wd="${WATER_DIR:-runs/water-6mm}"; res_args=""
+      [ -f "$wd/checkpoint.h5" ] && res_args="--resume --time.max_steps 0"
+      # shellcheck disable=SC2086
+      timeout -s INT "${WATER_SHARE:-200}" "$B/problems/column_collapse/gransph_column_collapse" \
+        --config "${WATER_CONFIG:-validation/long_run/water-6mm.toml}" --time.end 1e9 \
+        --output.frame_interval 5 --output.probe_interval 0.05 --output.checkpoint_interval 20 \
+        --output.progress_interval 30 -o "$wd" $res_args > res/water.log 2>&1
+      log "water rc $?: $(grep -E '^(done|error|signal)' res/water.log | tr '\n' ' ' | cut -c1-300)"
+      mkdir -p "$OUT/water" && cp "$wd"/*.csv "$wd"/run-config.toml "$OUT/water/" 2>/dev/null
+      tar czf "$OUT/water/state.tar.gz" "$wd"/checkpoint.h5 "$wd"/run-config.toml "$wd"/frames* 2>/dev/null ;;
     hold)
       OUT="$OUT" B="${HOLD_B:-$B}" BUDGET=$(( BUDGET - $(now) )) PARTS=hold HOLD_DIR="${HOLD_DIR:-runs-hold/deposit-6mm-237}" \
         HOLD_STEPS="${HOLD_STEPS:-2000000}" HOLD_SHARE="${HOLD_SHARE:-470}" \
         validation/device/call_hold_and_collapse.sh > res/hold-call.log 2>&1
       log "hold rc $?" ;;
-    *) log "unknown part '$part' (tests, ab, ab2, abx, lanes, skin, spheric, hold)" ;;
+    *) log "unknown part '$part' (tests, ab, ab2, abx, lanes, skin, spheric, water, hold)" ;;
   esac
 done
 log "done in $(now) s"
