@@ -22,6 +22,7 @@
 #include <thrust/system/omp/execution_policy.h>
 #endif
 
+#include "gransph/core/backend.hpp"
 #include "gransph/core/buffer.hpp"
 #include "gransph/core/profiler.hpp"
 
@@ -257,6 +258,38 @@ void transform_reduce_index_into(index_t n, const F& f, T init, Op op, T* out, c
                                   thrust::counting_iterator<index_t>(n), f, init, op);
   epilogue(0);
 #endif
+}
+
+namespace detail {
+/// update(i), then f(i) of what it left: one index's share of update_and_reduce_into.
+template <class U, class F>
+struct UpdateThenReduce {
+  U update;
+  F f;
+  GRANSPH_HD auto operator()(index_t i) const {
+    update(i);
+    return f(i);
+  }
+};
+}  // namespace detail
+
+/// parallel_for(name, n, update) followed by transform_reduce_index_into(n, f, ...): the same results, and on the GPU
+/// in one kernel, where the thread that updates index i then reduces f(i) (our reduction visits each index once).
+/// So f(i) may read what update(i) wrote, but nothing that the update of another index writes. One pass over the
+/// particles less (e.g. the end-of-step watchdog fused into the time integration). With Thrust's reductions
+/// (GRANSPH_THRUST_REDUCE=1), whose transform may be evaluated more than once, and on the CPU, it is the two calls.
+template <class T, class U, class F, class Op, class E = NoEpilogue>
+void update_and_reduce_into(const char* name, index_t n, const U& update, const F& f, T init, Op op, T* out,
+                            const E& epilogue = E{}) {
+#if defined(GRANSPH_BACKEND_CUDA)
+  if (!detail::thrust_reductions()) {
+    profile::Scope prof(name);
+    detail::own_reduce_into(n, detail::UpdateThenReduce<U, F>{update, f}, init, op, out, epilogue);
+    return;
+  }
+#endif
+  parallel_for(name, n, update);
+  transform_reduce_index_into(n, f, init, op, out, epilogue);
 }
 
 /// Max over i in [0, n) of f(i) (returns init when n == 0).

@@ -488,17 +488,22 @@ class FluidSolver {
     const bool euler = !leapfrog_has_prev_ || !(dt_prev > 0) ||
                        steps_ % static_cast<std::uint64_t>(num_.verlet_euler_interval) == 0;
     auto v = store_.view();
+    const kernels::VerletStep<D> update{v, store_.vel0.data(), store_.rho0.data(), store_.rho_carry_prev.data(),
+                                        store_.acc_diss.data(), store_.drho_diss.data(),
+                                        store_.acc_diss_prev.data(), store_.drho_diss_prev.data(), grid_,
+                                        stage_dt(1.0), real(dt_prev), euler,
+                                        model_.wall_model == WallModel::dynamic};
     {
       profile::Scope prof("stage:integrate");
-      parallel_for("verlet", n_,
-                   kernels::VerletStep<D>{v, store_.vel0.data(), store_.rho0.data(), store_.rho_carry_prev.data(),
-                                          store_.acc_diss.data(), store_.drho_diss.data(),
-                                          store_.acc_diss_prev.data(), store_.drho_diss_prev.data(), grid_,
-                                          stage_dt(1.0), real(dt_prev), euler,
-                                          model_.wall_model == WallModel::dynamic});
+      if (dt_on_device_) {  // the end-of-step reduction in the update's kernel: it reads only the particle updated
+        update_and_reduce_into("verlet", n_, update, EndOfStep{v, domain_, nb_.reference_data()},
+                               Maxima<4>::filled(0), MaxOf<4>(), record_.end());
+      } else {
+        parallel_for("verlet", n_, update);
+      }
     }
     leapfrog_has_prev_ = true;
-    end_of_step();
+    end_of_step(dt_on_device_);
   }
   /// The dt of this step: on the host (fixed dt between check steps, or Numerics::dt_on_device off), or left on the
   /// device in the step record (the stages read it there; end_of_step() reads it back).
@@ -535,13 +540,15 @@ class FluidSolver {
   /// A stage's dt: `fraction` of the step's dt, from the host or the step record.
   StageDt stage_dt(double fraction) { return record_.stage_dt(fraction, dt_on_device_, dt_); }
   /// The watchdog and the neighbour skin check, in one reduction; with the dt chosen on the device, its read-back
-  /// comes in the same copy (the step's one host round trip). Advances the time and the step count.
-  void end_of_step() {
+  /// comes in the same copy (the step's one host round trip). `reduced`: the update already wrote that reduction
+  /// into the step record (update_and_reduce_into). Advances the time and the step count.
+  void end_of_step(bool reduced = false) {
     profile::Scope prof("stage:watchdog");
     Maxima<4> m;
     if (dt_on_device_) {
-      transform_reduce_index_into(n_, EndOfStep{store_.view(), domain_, nb_.reference_data()}, Maxima<4>::filled(0),
-                                  MaxOf<4>(), record_.end());
+      if (!reduced)
+        transform_reduce_index_into(n_, EndOfStep{store_.view(), domain_, nb_.reference_data()},
+                                    Maxima<4>::filled(0), MaxOf<4>(), record_.end());
       const StepRecord<2> r = record_.read();
       const TimeStepChoice ch = recorded_time_step(num_, r, steps_, time_);
       dt_ = ch.dt;

@@ -127,10 +127,13 @@ class GranularSolver {
     choose_dt();
     stage(0.5, 0);
     evaluate();
-    stage(1.0, 1);
+    // With the dt on the device (never with an implicit solve, which changes the state after the corrector), the
+    // end-of-step reduction runs in the corrector's kernel.
+    const bool reduced = dt_on_device_ && !(kTwoPhase && (m_.implicit_viscosity || m_.implicit_fluid_viscosity));
+    stage(1.0, 1, reduced);
     if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
     if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_), drag_beta_.allocated());
-    end_of_step();  // advances time and the step count
+    end_of_step(reduced);  // advances time and the step count
   }
 
   double time() const { return time_; }
@@ -595,15 +598,23 @@ class GranularSolver {
   };
 
  private:
-  /// A stage over `fraction` of the step's dt (0.5: the predictor, 1: the corrector).
-  void stage(double fraction, int which) {
+  /// A stage over `fraction` of the step's dt (0.5: the predictor, 1: the corrector). `end_reduction`: the
+  /// end-of-step reduction runs in the same kernel (update_and_reduce_into) into the step record.
+  void stage(double fraction, int which, bool end_reduction = false) {
     profile::Scope prof("stage:integrate");
     const StageDt dt = record_.stage_dt(fraction, dt_on_device_, dt_);
-    parallel_for(which == 0 ? "granular_predictor" : "granular_corrector", n_,
-                 kernels::GranularStage<D, kTwoPhase>{store_.view(), view(), store_.pos0.data(), store_.vel0.data(),
+    const kernels::GranularStage<D, kTwoPhase> update{store_.view(), view(), store_.pos0.data(), store_.vel0.data(),
                                                       store_.vel_s0.data(), store_.rho0.data(),
                                                       store_.solid_volume0.data(), grid_, m_, dt, which,
-                                                      which == 1 ? drag_beta_.data() : nullptr});
+                                                      which == 1 ? drag_beta_.data() : nullptr};
+    const char* name = which == 0 ? "granular_predictor" : "granular_corrector";
+    if (end_reduction) {
+      update_and_reduce_into(name, n_, update, EndOfStep{store_.view(), view(), domain_, m_.phi_max,
+                                                         nb_.reference_data()},
+                             Maxima<4>::filled(0), MaxOf<4>(), record_.end());
+    } else {
+      parallel_for(name, n_, update);
+    }
   }
   /// The dt of this step: on the host (fixed dt between check steps, Numerics::dt_on_device off, or an implicit
   /// viscosity, whose solves need it on the host before the end of the step), or left on the device in the step
@@ -642,13 +653,15 @@ class GranularSolver {
                                   Maxima<4>::filled(0), MaxOf<4>());
   }
   /// The watchdog and the neighbour skin check, in one reduction; with the dt chosen on the device, its read-back
-  /// comes in the same copy (the step's one host round trip). Advances the time and the step count.
-  void end_of_step() {
+  /// comes in the same copy (the step's one host round trip). `reduced`: the corrector already wrote that reduction
+  /// into the step record. Advances the time and the step count.
+  void end_of_step(bool reduced = false) {
     profile::Scope prof("stage:watchdog");
     Maxima<4> m;
     if (dt_on_device_) {
-      transform_reduce_index_into(n_, EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
-                                  Maxima<4>::filled(0), MaxOf<4>(), record_.end());
+      if (!reduced)
+        transform_reduce_index_into(n_, EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
+                                    Maxima<4>::filled(0), MaxOf<4>(), record_.end());
       const StepRecord<4> r = record_.read();
       const TimeStepChoice ch = recorded_time_step(num_, r, steps_, time_);
       dt_ = ch.dt;
