@@ -102,7 +102,7 @@ for part in $PARTS; do
       wd="${WATER_DIR:-runs/water-6mm}"; res_args=""
       [ -f "$wd/checkpoint.h5" ] && res_args="--resume --time.max_steps 0"
       # shellcheck disable=SC2086
-      timeout -s INT "${WATER_SHARE:-200}" "$B/problems/column_collapse/gransph_column_collapse" \
+      timeout -s INT "${WATER_SHARE:-200}" "${WATER_B:-$B}/problems/column_collapse/gransph_column_collapse" \
         --config "${WATER_CONFIG:-validation/long_run/water-6mm.toml}" --time.end 1e9 \
         --output.frame_interval 5 --output.probe_interval 0.05 --output.checkpoint_interval 20 \
         --output.progress_interval 30 -o "$wd" $res_args > res/water.log 2>&1
