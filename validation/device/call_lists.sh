@@ -87,7 +87,7 @@ for part in $PARTS; do
       cat "$OUT/skin/summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
     spheric)
       rm -rf runs/spheric-verlet
-      timeout "${SPHERIC_SHARE:-150}" "$B/problems/spheric_dam_break/gransph_spheric_dam_break" \
+      timeout "${SPHERIC_SHARE:-150}" "${SPHERIC_B:-$B}/problems/spheric_dam_break/gransph_spheric_dam_break" \
         --scene.dp "${SPHERIC_DP:-0.0094}" --time.end "${SPHERIC_T_END:-1.0}" --time.integrator verlet \
         --output.frame_interval 0 --output.probe_interval 0.005 --output.checkpoint_interval 0 \
         --output.progress_interval 20 -o runs/spheric-verlet > res/spheric-verlet.log 2>&1
