@@ -17,9 +17,11 @@
 #pragma once
 
 #include "gransph/neighbours/cell_grid.hpp"
+#include "gransph/solver/fluid_model.hpp"
 #include "gransph/solver/particles.hpp"
 #include "gransph/solver/step_record.hpp"
 #include "integrate.cuh"
+#include "pair_state.cuh"
 
 namespace gransph::kernels {
 
@@ -41,6 +43,13 @@ struct VerletStep {
   real dt_prev;   ///< dt^{n-1} (unused by an Euler step)
   bool euler;
   bool evolve_wall_density;
+  /// Non-null: the step also does the next rates evaluation's EosPressure for what it updates (a fluid particle's,
+  /// or with evolve_wall_density a dynamic wall's, pressure from the new density, and its record), from the values
+  /// in its registers: the same IEEE operations on the same values, so the next evaluation may skip that pass unless
+  /// the particles are re-sorted in between (FluidSolver::records_current_). An Adami wall's record is left as it is:
+  /// the wall does not move, and AdamiWallState rewrites its density and pressure before anything reads them.
+  FluidPairState<D>* pair = nullptr;
+  TaitEos eos{};
   GRANSPH_HD void operator()(index_t a) const {
     if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
     const real dt = step.value();
@@ -53,8 +62,10 @@ struct VerletStep {
     rho_carry_prev[a] = carry_n;
     if (p.type[a] == static_cast<std::uint8_t>(ParticleType::wall)) {
       if (evolve_wall_density) {  // dynamic walls: continuity only, no dissipative part
-        p.rho[a] = compensated_add(rho_base, span * p.drho[a], carry);
+        const real rho = compensated_add(rho_base, span * p.drho[a], carry);
+        p.rho[a] = rho;
         p.rho_carry[a] = carry;
+        if (pair) write_record(a, p.pos[a], -p.mass[a], rho, p.vel[a]);
       }
       return;
     }
@@ -64,13 +75,23 @@ struct VerletStep {
     const real drho = p.drho[a] + (euler ? drho_dn : drho_diss_prev[a]);
     const Vec<D, real> u_n = p.vel[a];
     const Vec<D, real> u_base = euler ? u_n : vel_prev[a];
-    p.pos[a] = grid.wrap(compensated_add(p.pos[a], u_n * dt + acc * (real(0.5) * dt * dt), p.pos_carry[a]));
-    p.vel[a] = u_base + acc * span;
-    p.rho[a] = compensated_add(rho_base, span * drho, carry);
+    const Vec<D, real> x = grid.wrap(compensated_add(p.pos[a], u_n * dt + acc * (real(0.5) * dt * dt), p.pos_carry[a]));
+    const Vec<D, real> u = u_base + acc * span;
+    const real rho = compensated_add(rho_base, span * drho, carry);
+    p.pos[a] = x;
+    p.vel[a] = u;
+    p.rho[a] = rho;
     p.rho_carry[a] = carry;
     vel_prev[a] = u_n;
     acc_diss_prev[a] = dn;
     drho_diss_prev[a] = drho_dn;
+    if (pair) write_record(a, x, p.mass[a], rho, u);
+  }
+  /// EosPressure's work for particle a (signed mass: negative for walls).
+  GRANSPH_HD void write_record(index_t a, const Vec<D, real>& x, real mass, real rho, const Vec<D, real>& u) const {
+    const real pa = eos.pressure(rho);
+    p.pressure[a] = pa;
+    pair[a] = FluidPairState<D>::make(x, mass, rho, pa, u);
   }
 };
 

@@ -65,6 +65,10 @@ void expect_same_surge(Numerics with, Numerics without, Check check) {
       a.step();
       b.step();
     }
+    // The pressures of the present state (the leapfrog's update may already have written them, FluidSolver::
+    // set_records_in_update), as output sees them.
+    a.refresh();
+    b.refresh();
     const auto x = a.snapshot(), y = b.snapshot();
     EXPECT_TRUE(same_bits(x.pos, y.pos)) << (wm == WallModel::adami ? "adami" : "dynamic");
     EXPECT_TRUE(same_bits(x.vel, y.vel));
@@ -224,6 +228,42 @@ TEST(DamBreak, VerletDtOnDeviceAndPairRecordsGiveTheSameState) {
     EXPECT_EQ(a.time(), b.time());
     EXPECT_GT(a.diagnostics().kinetic_energy, 1.0);
   });
+}
+
+// The leapfrog's update also writes the fluid's pressures and records (and a dynamic wall's), so that the next
+// evaluation skips its EosPressure pass unless a rebuild came between: the same bits as that pass, with both wall
+// models, over rebuilds and the forward Euler steps.
+TEST(DamBreak, RecordsWrittenByTheLeapfrogUpdateGiveTheSameState) {
+  for (WallModel wm : {WallModel::adami, WallModel::dynamic}) {
+    DamBreakConfig c;
+    c.dp = 0.05;
+    c.wall_model = wm;
+    auto s = build_dam_break(c);
+    Numerics num;
+    num.integrator = TimeIntegrator::verlet;
+    FluidSolver<FluidFeatures<2>> a(s.particles, s.domain, s.model, num);
+    FluidSolver<FluidFeatures<2>> b(s.particles, s.domain, s.model, num);
+    b.set_records_in_update(false);
+    int steps = 0;
+    while (a.time() < 0.3) {
+      a.step();
+      b.step();
+      ++steps;
+    }
+    a.refresh();
+    b.refresh();
+    const auto x = a.snapshot(), y = b.snapshot();
+    const char* name = wm == WallModel::adami ? "adami" : "dynamic";
+    EXPECT_TRUE(same_bits(x.pos, y.pos)) << name;
+    EXPECT_TRUE(same_bits(x.vel, y.vel)) << name;
+    EXPECT_TRUE(same_bits(x.rho, y.rho)) << name;
+    EXPECT_TRUE(same_bits(x.pressure, y.pressure)) << name;
+    EXPECT_EQ(a.time(), b.time());
+    // Many steps without a rebuild (where the pass is skipped) and several rebuilds (where it runs).
+    EXPECT_GT(a.neighbour_builds(), 3u);
+    EXPECT_GT(static_cast<std::uint64_t>(steps), 4 * a.neighbour_builds());
+    EXPECT_GT(a.diagnostics().kinetic_energy, 1.0);
+  }
 }
 
 // One rates evaluation per step against two: the leapfrog's surge follows the midpoint scheme's (front within half a

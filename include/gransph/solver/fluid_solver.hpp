@@ -278,6 +278,7 @@ class FluidSolver {
   void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref) {
     nb_.restore(store_, ref);
     walls_.update(store_.view().type, n_);
+    records_current_ = false;
     if (nb_.due()) return;
     const auto m = end_of_step_maxima();
     nb_.update(m.v[1], m.v[2], dt_);
@@ -346,8 +347,14 @@ class FluidSolver {
     return rows;
   }
 
-  /// Direct access for tests and extensions.
-  ParticleStore<Feat>& store() { return store_; }
+  /// Direct access for tests and extensions (the next step then recomputes every pressure and record).
+  ParticleStore<Feat>& store() {
+    records_current_ = false;
+    return store_;
+  }
+  /// Whether the leapfrog's update also writes the fluid's pressures and records, so that the next evaluation skips
+  /// the EosPressure pass when no rebuild comes between (default on; off for tests: the same bits either way).
+  void set_records_in_update(bool on) { records_in_update_ = on; }
 
  // Reduction and probe functors; public because nvcc needs kernel argument types to be accessible.
   struct FluidSum {
@@ -450,11 +457,18 @@ class FluidSolver {
     profile::Scope prof("stage:neighbours");
     nb_.rebuild(store_);
     walls_.update(store_.view().type, n_);
+    records_current_ = false;  // re-sorted: the records are in the old order
   }
   void update_pressure() {
+    records_current_ = false;
     auto v = store_.view();
     parallel_for("eos_pressure", n_,
                  kernels::EosPressure<D>{v, model_.eos, model_.wall_model == WallModel::dynamic, pair_.data()});
+    update_wall_state();
+  }
+  /// The Adami walls' extrapolated state (after the fluid's pressures and records).
+  void update_wall_state() {
+    auto v = store_.view();
     if (model_.wall_model == WallModel::adami) {
       for_walls(walls_, num_, n_, "adami_wall_state",
                 kernels::AdamiWallState<D>{v, grid_, nb_.cell_start(), nb_.cell_end(),
@@ -465,7 +479,12 @@ class FluidSolver {
   }
   void compute_rates() {
     profile::Scope prof("stage:rates");
-    update_pressure();
+    if (records_current_) {  // the last leapfrog update did EosPressure's work: the Adami walls' state only
+      update_wall_state();
+      records_current_ = false;
+    } else {
+      update_pressure();
+    }
     if (leapfrog()) {  // the dissipative rates apart, for the leapfrog's lag
       parallel_for_lanes("fluid_rates", n_, num_.lanes,
                          kernels::FluidRates<D, true>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_,
@@ -492,7 +511,8 @@ class FluidSolver {
                                         store_.acc_diss.data(), store_.drho_diss.data(),
                                         store_.acc_diss_prev.data(), store_.drho_diss_prev.data(), grid_,
                                         stage_dt(1.0), real(dt_prev), euler,
-                                        model_.wall_model == WallModel::dynamic};
+                                        model_.wall_model == WallModel::dynamic,
+                                        records_in_update_ ? pair_.data() : nullptr, model_.eos};
     {
       profile::Scope prof("stage:integrate");
       if (dt_on_device_) {  // the end-of-step reduction in the update's kernel: it reads only the particle updated
@@ -503,6 +523,7 @@ class FluidSolver {
       }
     }
     leapfrog_has_prev_ = true;
+    records_current_ = update.pair != nullptr;
     end_of_step(dt_on_device_);
   }
   /// The dt of this step: on the host (fixed dt between check steps, or Numerics::dt_on_device off), or left on the
@@ -599,6 +620,8 @@ class FluidSolver {
   StepRecordBuffer<2> record_;  // the step's dt and end-of-step reduction, on the device (Numerics::dt_on_device)
   bool dt_on_device_ = false;   // this step's dt is in record_, not yet in dt_
   bool leapfrog_has_prev_ = false;  // the leapfrog's level n - 1 exists (else its next step is a forward Euler one)
+  bool records_in_update_ = true;   // the leapfrog's update writes the pressures and records (set_records_in_update)
+  bool records_current_ = false;    // ... and did so after the last pressure update, with no re-sort since
 };
 
 }  // namespace gransph
