@@ -183,6 +183,23 @@ GRANSPH_INLINE void for_each_neighbour_rows(const CellGrid<D, T>& g, const index
     const T margin = T(R) * g.cell[a] - support;
     widen[a] = prune_guard(g.cell[a], xa[a], g.origin[a]) + (margin > T(0) ? margin : T(0));
   }
+  // The squared distance from xa to the near face of each slab of cells along y (and z), by offset: 0 for the
+  // particle's own slab. The near face is never the open side of an edge cell, and images across a periodic axis lie
+  // at least as far (n >= 2R + 1 cells). Computed once per axis, not per row.
+  T gap2_axis[D > 1 ? D - 1 : 1][W];
+  for (int a = 1; a < D; ++a) {
+    for (int o = -R; o <= R; ++o) {
+      T gap = T(0);
+      if (o != 0) {
+        const int cf = ca[a] + (o > 0 ? o : o + 1);
+        const T face = g.origin[a] + T(cf) * g.cell[a];
+        gap = (o > 0 ? face - xa[a] : xa[a] - face) - widen[a];
+      }
+      gap2_axis[a - 1][o + R] = gap > T(0) ? gap * gap : T(0);
+    }
+  }
+  // x offsets are found by a product with 1/cell (the guard covers its rounding).
+  const T inv0 = T(1) / g.cell[0];
   for (int k = 0; k < nrows; ++k) {
     int c[D];
     bool inside = true;
@@ -190,34 +207,25 @@ GRANSPH_INLINE void for_each_neighbour_rows(const CellGrid<D, T>& g, const index
     for (int a = 1; a < D; ++a) {
       const int o = (a == 1 ? k % W : k / W) - R;
       c[a] = ca[a] + o;
-      // Distance from xa to the near face of the row's slab along a (0 for the particle's own slab). The near face
-      // is never the open side of an edge cell, and images across a periodic axis lie at least as far
-      // (n >= 2R + 1 cells).
-      if (o != 0) {
-        const T face = g.origin[a] + T(o > 0 ? c[a] : c[a] + 1) * g.cell[a];
-        const T gap = (o > 0 ? face - xa[a] : xa[a] - face) - widen[a];
-        if (gap > T(0)) gap2 += gap * gap;
-      }
+      gap2 += gap2_axis[a - 1][o + R];
       if (c[a] < 0 || c[a] >= g.n[a]) {
         if (g.is_periodic(a)) c[a] = (c[a] + g.n[a]) % g.n[a];
         else inside = false;
       }
     }
     if (!inside || gap2 >= support2) continue;
-    // The x cells within reach of xa, as offsets from its cell; on a closed axis the coordinates clamp (the edge
-    // cells reach outwards), on a periodic one they do not (positions there are wrapped).
+    // The x cells within reach of xa, as offsets from its cell, kept within the window (fmin/fmax also map a NaN
+    // position to a bounded offset, so no conversion below overflows). On a closed axis the edge cells reach
+    // outwards (they hold the particles clamped into them); on a periodic one positions are wrapped.
     const T rx = sqrt(support2 - gap2) + widen[0];
-    const T ulo = (xa[0] - rx - g.origin[0]) / g.cell[0], uhi = (xa[0] + rx - g.origin[0]) / g.cell[0];
-    int lo, hi;
-    if (periodic_x) {
-      lo = static_cast<int>(floor(ulo));
-      hi = static_cast<int>(floor(uhi));
-    } else {
-      lo = g.coord(xa[0] - rx, 0);
-      hi = g.coord(xa[0] + rx, 0);
+    T flo = floor((xa[0] - rx - g.origin[0]) * inv0), fhi = floor((xa[0] + rx - g.origin[0]) * inv0);
+    if (!periodic_x) {
+      flo = fmin(flo, T(n0 - 1));
+      fhi = fmax(fhi, T(0));
     }
-    lo = lo - ca[0] < -R ? ca[0] - R : lo;
-    hi = hi - ca[0] > R ? ca[0] + R : hi;
+    flo = fmax(fmin(flo - T(ca[0]), T(R)), T(-R));
+    fhi = fmax(fmin(fhi - T(ca[0]), T(R)), T(-R));
+    const int lo = ca[0] + static_cast<int>(flo), hi = ca[0] + static_cast<int>(fhi);
     if (lo > hi) continue;
     // The row's x cells as one or (wrapping around a periodic axis) two runs of consecutive cells, in the order of
     // the per-cell loop; one call site of fn, so that it is inlined once.
