@@ -42,6 +42,9 @@ def main() -> int:
     for fn in frames:
         t, dim, c = read_frame(fn)
         fluid = c["type"] == 0
+        if "solid_fraction" not in c:  # a single-phase run: no grains
+            c["solid_fraction"] = np.zeros(len(c["type"]))
+            c["solid_velocity"] = np.zeros_like(c["velocity"])
         # 2D frames store (x, z, 0): the vertical is the second column there, the third in 3D
         vertical = 1 if dim == 2 else 2
         uf = np.linalg.norm(c["velocity"][fluid], axis=1)
