@@ -50,10 +50,15 @@ bool same_bits(const V& u, const V& v) {
   return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0;
 }
 
+struct NoSetup {
+  template <class A, class B>
+  void operator()(A&, B&) const {}
+};
+
 /// Runs the surge to 0.3 s with two numerics that must give the same state, for both wall models, and compares the
-/// states bit for bit; `check` adds the test's own expectations on the two solvers.
-template <class Check>
-void expect_same_surge(Numerics with, Numerics without, Check check) {
+/// states bit for bit; `setup` adjusts the two solvers before the run, `check` adds the test's own expectations.
+template <class Check, class Setup = NoSetup>
+void expect_same_surge(Numerics with, Numerics without, Check check, Setup setup = {}) {
   for (WallModel wm : {WallModel::adami, WallModel::dynamic}) {
     DamBreakConfig c;
     c.dp = 0.05;
@@ -61,6 +66,7 @@ void expect_same_surge(Numerics with, Numerics without, Check check) {
     auto s = build_dam_break(c);
     FluidSolver<FluidFeatures<2>> a(s.particles, s.domain, s.model, with);
     FluidSolver<FluidFeatures<2>> b(s.particles, s.domain, s.model, without);
+    setup(a, b);
     while (a.time() < 0.3) {
       a.step();
       b.step();
@@ -234,36 +240,18 @@ TEST(DamBreak, VerletDtOnDeviceAndPairRecordsGiveTheSameState) {
 // evaluation skips its EosPressure pass unless a rebuild came between: the same bits as that pass, with both wall
 // models, over rebuilds and the forward Euler steps.
 TEST(DamBreak, RecordsWrittenByTheLeapfrogUpdateGiveTheSameState) {
-  for (WallModel wm : {WallModel::adami, WallModel::dynamic}) {
-    DamBreakConfig c;
-    c.dp = 0.05;
-    c.wall_model = wm;
-    auto s = build_dam_break(c);
-    Numerics num;
-    num.integrator = TimeIntegrator::verlet;
-    FluidSolver<FluidFeatures<2>> a(s.particles, s.domain, s.model, num);
-    FluidSolver<FluidFeatures<2>> b(s.particles, s.domain, s.model, num);
-    b.set_records_in_update(false);
-    int steps = 0;
-    while (a.time() < 0.3) {
-      a.step();
-      b.step();
-      ++steps;
-    }
-    a.refresh();
-    b.refresh();
-    const auto x = a.snapshot(), y = b.snapshot();
-    const char* name = wm == WallModel::adami ? "adami" : "dynamic";
-    EXPECT_TRUE(same_bits(x.pos, y.pos)) << name;
-    EXPECT_TRUE(same_bits(x.vel, y.vel)) << name;
-    EXPECT_TRUE(same_bits(x.rho, y.rho)) << name;
-    EXPECT_TRUE(same_bits(x.pressure, y.pressure)) << name;
-    EXPECT_EQ(a.time(), b.time());
-    // Many steps without a rebuild (where the pass is skipped) and several rebuilds (where it runs).
-    EXPECT_GT(a.neighbour_builds(), 3u);
-    EXPECT_GT(static_cast<std::uint64_t>(steps), 4 * a.neighbour_builds());
-    EXPECT_GT(a.diagnostics().kinetic_energy, 1.0);
-  }
+  Numerics num;
+  num.integrator = TimeIntegrator::verlet;
+  expect_same_surge(
+      num, num,
+      [](auto& a, auto& b) {
+        EXPECT_EQ(a.time(), b.time());
+        // Many steps without a rebuild (where the pass is skipped) and several rebuilds (where it runs).
+        EXPECT_GT(a.neighbour_builds(), 3u);
+        EXPECT_GT(a.steps(), 4 * a.neighbour_builds());
+        EXPECT_GT(a.diagnostics().kinetic_energy, 1.0);
+      },
+      [](auto&, auto& b) { b.set_records_in_update(false); });
 }
 
 // One rates evaluation per step against two: the leapfrog's surge follows the midpoint scheme's (front within half a
