@@ -12,6 +12,17 @@ namespace gransph::kernels {
 /// p_a from the Tait EOS for fluid particles (and for dynamic boundary particles).
 /// With pair records, also writes every particle's record, walls included (FluidRates reads a wall neighbour's mass,
 /// density, pressure and velocity from it); AdamiWallState then rewrites an Adami wall's density and pressure.
+/// Particle a's pressure from the EOS at density rho, and (with records) its record at x, signed mass (negative for
+/// walls), rho and velocity u: the one form of this work, shared by EosPressure and the leapfrog's update
+/// (VerletStep::pair), so that both give the same bits.
+template <int D>
+GRANSPH_INLINE void set_eos_state(const ParticleView<D>& p, FluidPairState<D>* pair, const TaitEos& eos, index_t a,
+                                  const Vec<D, real>& x, real mass, real rho, const Vec<D, real>& u) {
+  const real pa = eos.pressure(rho);
+  p.pressure[a] = pa;
+  if (pair) pair[a] = FluidPairState<D>::make(x, mass, rho, pa, u);
+}
+
 template <int D>
 struct EosPressure {
   ParticleView<D> p;
@@ -20,12 +31,12 @@ struct EosPressure {
   FluidPairState<D>* pair = nullptr;
   GRANSPH_HD void operator()(index_t a) const {
     const bool wall = p.type[a] == static_cast<std::uint8_t>(ParticleType::wall);
-    real pa = p.pressure[a];
+    const real mass = wall ? -p.mass[a] : p.mass[a];
     if (!wall || walls_too) {
-      pa = eos.pressure(p.rho[a]);
-      p.pressure[a] = pa;
+      set_eos_state(p, pair, eos, a, p.pos[a], mass, p.rho[a], p.vel[a]);
+    } else if (pair) {  // an Adami wall: its pressure is AdamiWallState's
+      pair[a] = FluidPairState<D>::make(p.pos[a], mass, p.rho[a], p.pressure[a], p.vel[a]);
     }
-    if (pair) pair[a] = FluidPairState<D>::make(p.pos[a], wall ? -p.mass[a] : p.mass[a], p.rho[a], pa, p.vel[a]);
   }
 };
 

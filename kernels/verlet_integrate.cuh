@@ -20,8 +20,8 @@
 #include "gransph/solver/fluid_model.hpp"
 #include "gransph/solver/particles.hpp"
 #include "gransph/solver/step_record.hpp"
+#include "fluid_pressure.cuh"
 #include "integrate.cuh"
-#include "pair_state.cuh"
 
 namespace gransph::kernels {
 
@@ -43,11 +43,12 @@ struct VerletStep {
   real dt_prev;   ///< dt^{n-1} (unused by an Euler step)
   bool euler;
   bool evolve_wall_density;
-  /// Non-null: the step also does the next rates evaluation's EosPressure for what it updates (a fluid particle's,
-  /// or with evolve_wall_density a dynamic wall's, pressure from the new density, and its record), from the values
-  /// in its registers: the same IEEE operations on the same values, so the next evaluation may skip that pass unless
-  /// the particles are re-sorted in between (FluidSolver::records_current_). An Adami wall's record is left as it is:
-  /// the wall does not move, and AdamiWallState rewrites its density and pressure before anything reads them.
+  /// Non-null: the step also does the next rates evaluation's EosPressure work for what it updates (a fluid
+  /// particle's, or with evolve_wall_density a dynamic wall's, pressure from the new density, and its record), from
+  /// the values in its registers and through EosPressure's own set_eos_state: the same operations on the same values,
+  /// so the next evaluation may skip that pass unless the particles are re-sorted in between
+  /// (FluidSolver::records_current_). An Adami wall's record is left as it is: the wall does not move, and
+  /// AdamiWallState rewrites its density and pressure before anything reads them.
   FluidPairState<D>* pair = nullptr;
   TaitEos eos{};
   GRANSPH_HD void operator()(index_t a) const {
@@ -65,7 +66,7 @@ struct VerletStep {
         const real rho = compensated_add(rho_base, span * p.drho[a], carry);
         p.rho[a] = rho;
         p.rho_carry[a] = carry;
-        if (pair) write_record(a, p.pos[a], -p.mass[a], rho, p.vel[a]);
+        if (pair) set_eos_state(p, pair, eos, a, p.pos[a], -p.mass[a], rho, p.vel[a]);
       }
       return;
     }
@@ -85,13 +86,7 @@ struct VerletStep {
     vel_prev[a] = u_n;
     acc_diss_prev[a] = dn;
     drho_diss_prev[a] = drho_dn;
-    if (pair) write_record(a, x, p.mass[a], rho, u);
-  }
-  /// EosPressure's work for particle a (signed mass: negative for walls).
-  GRANSPH_HD void write_record(index_t a, const Vec<D, real>& x, real mass, real rho, const Vec<D, real>& u) const {
-    const real pa = eos.pressure(rho);
-    p.pressure[a] = pa;
-    pair[a] = FluidPairState<D>::make(x, mass, rho, pa, u);
+    if (pair) set_eos_state(p, pair, eos, a, x, p.mass[a], rho, u);
   }
 };
 

@@ -117,7 +117,7 @@ template <int D = 2>
 ColumnCollapseScene<D> build_column_collapse(ColumnCollapseConfig c) {
   static_assert(D == 2 || D == 3, "the column collapse runs in 2D or as a 3D slab");
   ColumnCollapseScene<D> out;
-  if (c.fit_chi && c.column_height > 0) c.material.chi = fit_column_chi(c);
+  if (c.fit_chi) c.material.chi = fit_column_chi(c);
   out.chi = c.material.chi;
   auto& s = out.scene;
   s.model = make_granular_model<D>(c.material, c.h_factor * c.dp, c.dp, c.g, c.kernel);

@@ -362,8 +362,8 @@ Case<D> with_outliers(Case<D> c, unsigned seed) {
     for (int m = 0; m < 4; ++m) {
       Vec<D, real> x = centre;
       for (int b = 0; b < D; ++b) x[b] = real(x[b] + (u(rng) - 0.5) * c.support);
-      for (int b = 0; b < D; ++b)
-        if ((c.periodic >> b) & 1u) x = c.hi[b] > x[b] && x[b] >= c.lo[b] ? x : Vec<D, real>(centre);
+      for (int b = 0; b < D; ++b)  // jittered out of a periodic axis's period: the cluster's centre instead
+        if (((c.periodic >> b) & 1u) && !(x[b] >= c.lo[b] && x[b] < c.hi[b])) x = centre;
       c.pos.push_back(x);
     }
   }

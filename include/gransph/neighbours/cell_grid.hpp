@@ -164,8 +164,9 @@ GRANSPH_INLINE T prune_guard(T cell, T x, T origin) {
 /// all of it widened by the window's margin over the support (the particles' allowed drift from their cells). The
 /// cells dropped hold no particle within the support, so the pairs and their order are those of the whole window
 /// (one lane gives the same bits); only a team's lanes may split a row differently. In 3D when the support spans the
-/// window (the list build: support = 2 cells) this visits ~84 of the 125 cells on average (2D: ~21.6 of 25). Along x the edge cells of a
-/// closed axis, which also hold the particles clamped into them from outside the grid, reach outwards.
+/// window (the list build: support = 2 cells) this visits ~84 of the 125 cells on average (2D: ~21.6 of 25). Along x
+/// the edge cells of a closed axis, which also hold the particles clamped into them from outside the grid, reach
+/// outwards.
 template <int R, int D, class T, class Fn, class First, class Stride>
 GRANSPH_INLINE void for_each_neighbour_rows(const CellGrid<D, T>& g, const index_t* cell_start,
                                             const index_t* cell_end, const Vec<D, T>* pos, const Vec<D, T>& xa,

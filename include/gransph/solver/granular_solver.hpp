@@ -129,7 +129,7 @@ class GranularSolver {
     evaluate();
     // With the dt on the device (never with an implicit solve, which changes the state after the corrector), the
     // end-of-step reduction runs in the corrector's kernel.
-    const bool reduced = dt_on_device_ && !(kTwoPhase && (m_.implicit_viscosity || m_.implicit_fluid_viscosity));
+    const bool reduced = dt_on_device_ && !implicit_solve_after_corrector();
     stage(1.0, 1, reduced);
     if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
     if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_), drag_beta_.allocated());
@@ -598,6 +598,11 @@ class GranularSolver {
   };
 
  private:
+  /// An implicit viscosity solve runs after the corrector: it needs the dt on the host, and it changes the state
+  /// that the end-of-step reduction checks.
+  bool implicit_solve_after_corrector() const {
+    return kTwoPhase && (m_.implicit_viscosity || m_.implicit_fluid_viscosity);
+  }
   /// A stage over `fraction` of the step's dt (0.5: the predictor, 1: the corrector). `end_reduction`: the
   /// end-of-step reduction runs in the same kernel (update_and_reduce_into) into the step record.
   void stage(double fraction, int which, bool end_reduction = false) {
@@ -628,7 +633,7 @@ class GranularSolver {
     }
     profile::Scope prof("stage:dt");
     const DtMaxima maxima{store_.view(), view(), m_.rho_s, m_.implicit_fluid_viscosity};
-    if (num_.dt_on_device && !(kTwoPhase && (m_.implicit_viscosity || m_.implicit_fluid_viscosity))) {
+    if (num_.dt_on_device && !implicit_solve_after_corrector()) {
       // The choice runs in the reduction's last block (its epilogue): no launch of its own.
       transform_reduce_index_into(n_, maxima, Maxima<4>::filled(0), MaxOf<4>(), record_.dt_maxima(),
                                   ChooseStepOnDevice<4>{record_.data(), num_.dt_rule(), double(m_.h),
