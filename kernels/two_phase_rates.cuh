@@ -18,7 +18,11 @@ namespace gransph::kernels {
 ///  du_f/dt = -G_a/rho_f,a + sum_b m_b (eta_f,a + eta_f,b) F u_f,ab / (rho~_a rho~_b) + g + P/rho_f
 ///  du_s/dt = - sum_b V_b (u_s,b - u_s,a)(w_a . grad W) - sum_b V_b (p_s,b - p_s,a) grad W / rho_s
 ///            + sum_b V_b 4 eta_s,a eta_s,b / (eta_s,a + eta_s,b) F u_s,ab / rho_s - G_a/rho_s + g + P/rho_s
-template <int D, bool TwoPhase>
+/// With kSplit (the two-phase leapfrog, two_phase_verlet.cuh) the dissipative terms (the fluid's and the solid's
+/// viscous sums, delta-SPH; dry: the viscous and artificial viscosity) go to acc_diss/acc_s_diss/drho_diss and
+/// acc/acc_s/drho keep the conservative rest; without it everything is summed in the same order as always (the same
+/// bits).
+template <int D, bool TwoPhase, bool kSplit = false>
 struct GranularRates {
   ParticleView<D> p;
   GranularView<D> g;
@@ -28,6 +32,9 @@ struct GranularRates {
   GranularModel<D> m;
   real alpha_av;  ///< artificial viscosity (dry granular)
   NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
+  Vec<D, real>* acc_diss = nullptr;    ///< kSplit: the fluid's (dry: the grains') dissipative acceleration
+  Vec<D, real>* acc_s_diss = nullptr;  ///< kSplit, two-phase: the solid's dissipative acceleration
+  real* drho_diss = nullptr;           ///< kSplit: the dissipative density rate (delta-SPH)
 
   /// A team of lanes (lanes.hpp) shares the neighbour sums of particle a.
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
@@ -38,6 +45,11 @@ struct GranularRates {
       if (TwoPhase) {
         g.dsolid[a] = 0;
         g.acc_s[a] = Vec<D, real>::zero();
+      }
+      if constexpr (kSplit) {
+        drho_diss[a] = 0;
+        acc_diss[a] = Vec<D, real>::zero();
+        if (TwoPhase) acc_s_diss[a] = Vec<D, real>::zero();
       }
       return;
     }
@@ -59,6 +71,12 @@ struct GranularRates {
     const real c0 = m.eos.c0, rho0 = m.eos.rho0, inv_c02 = real(1) / (c0 * c0);
     real drho = 0, dphi = 0;
     Vec<D, real> G = Vec<D, real>::zero(), af = Vec<D, real>::zero(), as = Vec<D, real>::zero();
+    // The dissipative sums: separate accumulators with kSplit, else the same ones (so the order is unchanged).
+    [[maybe_unused]] real drho_split = 0;
+    [[maybe_unused]] Vec<D, real> af_split = Vec<D, real>::zero(), as_split = Vec<D, real>::zero();
+    real& drho_d = kSplit ? drho_split : drho;
+    Vec<D, real>& af_d = kSplit ? af_split : af;
+    Vec<D, real>& as_d = kSplit ? as_split : as;
     for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
       const PairState<D> nb = pair_state_of(p, g, b);  // one record per neighbour (pair_state.cuh)
@@ -71,12 +89,12 @@ struct GranularRates {
       G += gw * (Vb * (pa + nb.p));
       const Vec<D, real> ufb_v = wall_b ? p.vel_ghost[b] : ufb;
       const real eta_fb = wall_b ? rtb * m.nu_f : g.eta_f[b];
-      if (!m.implicit_fluid_viscosity) af += (ufa - ufb_v) * (mb * (eta_fa + eta_fb) * F / (rta * rtb));
+      if (!m.implicit_fluid_viscosity) af_d += (ufa - ufb_v) * (mb * (eta_fa + eta_fb) * F / (rta * rtb));
       if (!wall_b) {
         if (m.delta > real(0)) {
           real d = rfa - g.rho_f[b];
           if (m.delta_hydrostatic) d -= rho0 * dot(m.gravity, r) * inv_c02;
-          drho += (real(1) - phia) * m.delta * m.h * c0 * Vb * real(2) * d * F;
+          drho_d += (real(1) - phia) * m.delta * m.h * c0 * Vb * real(2) * d * F;
         }
         const Vec<D, real> qb = (nb.us - ufb) * nb.phi;
         dphi += solid_pair_flux(Va * Vb * dot(qa + qb, gw), phia, nb.phi, m.phi_donor);
@@ -88,7 +106,7 @@ struct GranularRates {
         // Harmonic mean: the grain stress acts between grain-bearing particles only, so a neighbour without
         // grains (eta_s = 0, u_s = u_f) does not drag the bed along with the fluid. Equals eta_a + eta_b when equal.
         if (!m.implicit_viscosity) {  // else solved implicitly after the step (two_phase_implicit_viscosity.cuh)
-          as += (usa - usb) * (Vb * solid_pair_eta(eta_sa, wall_b ? eta_sa : g.eta_s[b]) * F);
+          as_d += (usa - usb) * (Vb * solid_pair_eta(eta_sa, wall_b ? eta_sa : g.eta_s[b]) * F);
         }
       }
     });
@@ -105,6 +123,14 @@ struct GranularRates {
     g.dsolid[a] = dphi;
     p.acc[a] = af;
     g.acc_s[a] = as;
+    if constexpr (kSplit) {
+      drho_diss[a] = lane_sum(L, drho_split);
+      const Vec<D, real> dfa = lane_sum(L, af_split);
+      const Vec<D, real> dsa = lane_sum(L, as_split);
+      acc_diss[a] = dfa;
+      // no solid here: the solid velocity follows the fluid (as = af above), and so does its dissipative part
+      acc_s_diss[a] = solid_a ? dsa * inv_rs : dfa;
+    }
   }
 
   /// Dry granular: the particles are the grains; rho~ = phi_s rho_s, p = p_s, and the stress enters in the
@@ -120,6 +146,8 @@ struct GranularRates {
     const real pa_r2 = pa / (ra * ra);
     real drho = 0;
     Vec<D, real> acc = Vec<D, real>::zero();
+    [[maybe_unused]] Vec<D, real> acc_split = Vec<D, real>::zero();
+    Vec<D, real>& acc_d = kSplit ? acc_split : acc;
     const real c_ref = m.eos.c0;
     for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
@@ -132,12 +160,12 @@ struct GranularRates {
       const Vec<D, real> ub = wall_b ? p.vel_ghost[b] : p.vel[b];
       const real eta_b = wall_b ? eta_a : g.phi_s[b] * g.eta_s[b];
       const Vec<D, real> uab = ua - ub;
-      acc += uab * (mb * (eta_a + eta_b) * F / (ra * rb));
+      acc_d += uab * (mb * (eta_a + eta_b) * F / (ra * rb));
       if (alpha_av > real(0)) {
         const real vr = dot(uab, r);
         if (vr < real(0)) {
           const real mu_ab = m.h * vr / (r2 + real(0.01) * m.h * m.h);
-          acc += gw * (mb * alpha_av * c_ref * mu_ab / (real(0.5) * (ra + rb)));
+          acc_d += gw * (mb * alpha_av * c_ref * mu_ab / (real(0.5) * (ra + rb)));
         }
       }
     });
@@ -145,6 +173,10 @@ struct GranularRates {
     acc = lane_sum(L, acc);
     p.drho[a] = drho;
     p.acc[a] = acc + m.gravity;
+    if constexpr (kSplit) {
+      drho_diss[a] = 0;
+      acc_diss[a] = lane_sum(L, acc_split);
+    }
   }
 };
 

@@ -22,8 +22,8 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
             1);
   p.add_string("time.integrator", "midpoint",
                "time integration: midpoint (predictor-corrector, two rates evaluations per step) or verlet (leapfrog "
-               "with the dissipative terms lagged one step: one evaluation per step; single-phase scenes only; see "
-               "docs/numerics.md)",
+               "with the dissipative terms lagged one step: one evaluation per step; granular scenes with the explicit "
+               "viscous schemes only; see docs/numerics.md)",
                {"midpoint", "verlet"});
   p.add_int("time.verlet_euler_interval", 40, "-",
             "with time.integrator = verlet: a forward Euler step at every step number that is a multiple of this "

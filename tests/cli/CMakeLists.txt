@@ -27,6 +27,7 @@ set(GRANSPH_CLI_CASES
     resume_changing
     no_duplicate_final_frame
     collapse_resume
+    collapse_resume_verlet
     resume_vtp
     spheric_smoke)
 

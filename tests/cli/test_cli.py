@@ -579,11 +579,20 @@ class CliCase(unittest.TestCase):
         """The two-phase column collapse resumed from a checkpoint: the final state is bit-identical to the
         uninterrupted run, and collapse.csv (the problem's own series) keeps its rows before the checkpoint and
         continues them without a gap or a duplicate."""
+        self.expect_collapse_resume([])
+
+    def test_collapse_resume_verlet(self):
+        """The two-phase leapfrog: its checkpoint keeps both phases' earlier level and lagged dissipative rates, and
+        the checkpoint's step (500) is not one of its Euler steps (every 40th), so the resumed run continues the
+        leapfrog mid-chain, bit-identical to the uninterrupted one."""
+        self.expect_collapse_resume(["--time.integrator", "verlet"])
+
+    def expect_collapse_resume(self, extra):
         if h5py is None:
             raise unittest.SkipTest("h5py")
         common = ["--scene.dp", "0.008", "--scene.flume_length", "0.3", "--time.fixed_dt", "2e-5",
                   "--output.frame_interval", "0.01", "--output.probe_interval", "0.002",
-                  "--output.checkpoint_interval", "0", "--measure.profile_times", "0,0.005,0.02"]
+                  "--output.checkpoint_interval", "0", "--measure.profile_times", "0,0.005,0.02"] + extra
         a, b = self.cwd / "ca", self.cwd / "cb"
         self.check_rc(self.run_bin("column_collapse", *common, "--time.end", "0.02", "-o", a), 0)
         self.check_rc(self.run_bin("column_collapse", *common, "--time.end", "0.01", "-o", b), 0)

@@ -18,6 +18,7 @@ using Solver = GranularSolver<Features<2, Phases::two_phase, true, true>>;
 struct CollapseRun {
   double front0 = 0, front = 0, max_speed_before_gate = 0, p_max = -1e30, p_min = 1e30, min_wall_p = 1e30;
   double height = 0, solid_ke = 0;
+  double fluid_mass0 = 0, fluid_mass = 0, solid_volume0 = 0, solid_volume = 0;
   std::uint64_t steps = 0;
 };
 
@@ -35,6 +36,8 @@ CollapseRun run_case(const std::string& which, double c1K, double t_end, double 
   CollapseRun r;
   s.refresh();
   r.front0 = collapse_front(s.snapshot(), s.solid_fraction(), 0.3);
+  r.fluid_mass0 = s.diagnostics().fluid_mass;
+  r.solid_volume0 = s.diagnostics().solid_volume;
   bool gate_open = gate_time <= 0;
   int k = 0;
   while (s.time() < t_end) {
@@ -55,6 +58,8 @@ CollapseRun run_case(const std::string& which, double c1K, double t_end, double 
   r.front = collapse_front(snap, s.solid_fraction(), 0.3);
   r.height = collapse_height(snap, s.solid_fraction(), 0.3, 0.01);
   r.solid_ke = s.diagnostics().kinetic_solid;
+  r.fluid_mass = s.diagnostics().fluid_mass;
+  r.solid_volume = s.diagnostics().solid_volume;
   r.steps = s.steps();
   for (std::size_t i = 0; i < snap.size(); ++i)
     if (snap.type[i] == static_cast<std::uint8_t>(ParticleType::wall))
@@ -139,6 +144,39 @@ TEST(ColumnCollapse, DenseStepIsNotSetByTheDilatancySlope) {
   EXPECT_NEAR(without.solid_ke, with.solid_ke, 0.1 * with.solid_ke);
   EXPECT_LT(without.p_min, -50.0);
   EXPECT_NEAR(without.p_min, with.p_min, 0.25 * std::fabs(with.p_min));
+}
+
+// The two-phase leapfrog (time.integrator = verlet, kernels/two_phase_verlet.cuh: one rates evaluation per step, the
+// dissipative rates lagged by one step, the drag implicit over the leapfrog's span) against the midpoint scheme: the
+// loose column's contraction (pore-pressure peak at A, front) and the dense column's suction, at the same adaptive
+// dt, with the fluid mass exact and the solid volume conserved to round-off. At 6 mm over 1 s the two schemes' fronts
+// differed by 0.5 mm of 0.13 m (docs/numerics.md).
+TEST(ColumnCollapse, LeapfrogFollowsTheMidpointScheme) {
+  Numerics lf;
+  lf.integrator = TimeIntegrator::verlet;
+  for (const char* which : {"loose", "dense"}) {
+    const double t_end = std::strcmp(which, "loose") == 0 ? 0.15 : 0.05;
+    const CollapseRun mid = run_case(which, 2.5, t_end);
+    const CollapseRun leap = run_case(which, 2.5, t_end, 0, lf);
+    std::printf("%s: steps %llu / %llu, front %.5f / %.5f m, height %.5f / %.5f m, p_e at A in [%.1f, %.1f] / "
+                "[%.1f, %.1f] Pa, solid KE %.4g / %.4g J/m (midpoint / leapfrog)\n",
+                which, (unsigned long long)mid.steps, (unsigned long long)leap.steps, mid.front, leap.front,
+                mid.height, leap.height, mid.p_min, mid.p_max, leap.p_min, leap.p_max, mid.solid_ke, leap.solid_ke);
+    EXPECT_NEAR(double(leap.steps), double(mid.steps), 0.02 * double(mid.steps)) << which;
+    EXPECT_NEAR(leap.front, mid.front, 5e-4) << which;
+    EXPECT_NEAR(leap.height, mid.height, 5e-4) << which;
+    EXPECT_NEAR(leap.solid_ke, mid.solid_ke, 0.05 * mid.solid_ke) << which;
+    if (std::strcmp(which, "loose") == 0) {
+      EXPECT_GT(leap.p_max, 100.0);
+      EXPECT_NEAR(leap.p_max, mid.p_max, 0.1 * mid.p_max);
+    } else {
+      EXPECT_LT(leap.p_min, -50.0);
+      EXPECT_NEAR(leap.p_min, mid.p_min, 0.1 * std::fabs(mid.p_min));
+    }
+    EXPECT_EQ(leap.fluid_mass, leap.fluid_mass0) << which;
+    EXPECT_LT(std::fabs(leap.solid_volume - leap.solid_volume0), (sizeof(real) == 4 ? 1e-7 : 1e-10) * leap.solid_volume0)
+        << which;
+  }
 }
 
 // The packed neighbour records (numerics.pair_records, kernels/pair_state.cuh) hold copies of the fields the strain

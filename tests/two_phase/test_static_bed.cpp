@@ -161,17 +161,35 @@ TEST(SolidPairFlux, EmptyDonorGivesNothingAndThePairStaysAntisymmetric) {
   }
 }
 
-// The leapfrog (time.integrator = verlet) is single-phase only: the two-phase solver refuses it by name instead of
-// running its stiff drag and solid stresses through a scheme that was not split for them.
-TEST(StaticBed, TwoPhaseSolverRefusesTheLeapfrog) {
+// The leapfrog (time.integrator = verlet, kernels/two_phase_verlet.cuh) keeps the static bed as the midpoint scheme
+// does, with the same conservation: the same bed, the same 0.3 s.
+TEST(StaticBed, LeapfrogStaysStatic) {
   StaticBedConfig c;
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  const auto r = settle(c, 0.3, ~std::uint64_t(0), n);
+  EXPECT_LT(r.l2, 0.02);
+  EXPECT_LT(r.uf, 1e-3);
+  EXPECT_LT(r.us, 1e-3);
+  EXPECT_LT(std::fabs(r.dm), 1e-12 * (c.water_depth * c.columns * c.dp * c.material.rho_f));
+  EXPECT_LT(std::fabs(r.dphi), kSolidVolumeTol);
+}
+
+// The leapfrog lags the dissipative rates by a step, which an implicit viscosity solve after the step cannot join:
+// the solver refuses the combination by name.
+TEST(StaticBed, LeapfrogRefusesTheImplicitViscosity) {
+  StaticBedConfig c;
+  c.material.implicit_viscosity = true;
+  c.material.nu_max = 10;
   auto s = build_static_bed<2>(c);
   Numerics n;
   n.integrator = TimeIntegrator::verlet;
   try {
     GranularSolver<Features<2, Phases::two_phase, false, true>> solver(s.particles, s.domain, s.model, n);
-    FAIL() << "the two-phase solver accepted time.integrator = verlet";
+    FAIL() << "the two-phase solver accepted time.integrator = verlet with the implicit solid viscosity";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("time.integrator = verlet"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("time.integrator = verlet needs the explicit viscous schemes"),
+              std::string::npos)
+        << e.what();
   }
 }

@@ -16,6 +16,7 @@
 #include "two_phase_implicit_viscosity.cuh"
 #include "two_phase_integrate.cuh"
 #include "two_phase_rates.cuh"
+#include "two_phase_verlet.cuh"
 #include "two_phase_walls.cuh"
 #include "gransph/core/algorithms.hpp"
 #include "gransph/core/maxima.hpp"
@@ -59,10 +60,13 @@ class GranularSolver {
     if (!kTwoPhase && model.implicit_viscosity)
       throw std::invalid_argument("rheology.viscous_scheme = implicit is implemented for two-phase scenes only; use "
                                   "rheology.viscous_scheme = explicit for dry granular scenes");
-    if (numerics.integrator != TimeIntegrator::midpoint)
-      throw std::invalid_argument("time.integrator = verlet is implemented for single-phase scenes only (its lagged "
-                                  "dissipative terms would need the drag and the solid stresses split too); use "
-                                  "time.integrator = midpoint");
+    if (numerics.integrator == TimeIntegrator::verlet && (model.implicit_viscosity || model.implicit_fluid_viscosity))
+      throw std::invalid_argument("time.integrator = verlet needs the explicit viscous schemes (its update lags the "
+                                  "dissipative rates by one step; the implicit solves run after a midpoint "
+                                  "corrector); set rheology.viscous_scheme = explicit and fluid.viscous_scheme = "
+                                  "explicit, or time.integrator = midpoint");
+    if (numerics.integrator == TimeIntegrator::verlet && numerics.verlet_euler_interval < 1)
+      throw std::invalid_argument("time.verlet_euler_interval must be >= 1");
     if (kTwoPhase && (particles.vel_s.size() != particles.size() || particles.solid_volume.size() != particles.size()))
       throw std::invalid_argument("two-phase scene without solid velocity / solid volume on every particle");
     const real cell = real(2) * m_.h * real(1.0 + num_.cell_skin);
@@ -72,6 +76,7 @@ class GranularSolver {
     HostParticles<D> p = particles;
     if (!kTwoPhase) p.vel_s.clear();
     store_.upload(p);
+    if (leapfrog()) leapfrog_has_prev_ = store_.enable_leapfrog(p);
     // A wall's row is read only by the wall passes (GranularWallsA/B), which skip wall neighbours: fluid-only rows
     // serve (Numerics::wall_rows_fluid_only); the strain, rates and implicit passes skip wall particles.
     nb_.configure(grid_, m_.h, num_.cell_skin, num_.rebuild_every_step, num_.neighbour_list,
@@ -122,6 +127,10 @@ class GranularSolver {
   }
 
   void step() {
+    if (leapfrog()) {
+      leapfrog_step();
+      return;
+    }
     if (nb_.due()) rebuild_neighbours();
     evaluate();
     choose_dt();
@@ -457,11 +466,13 @@ class GranularSolver {
   struct MaxAcc {
     ParticleView<D> p;
     kernels::GranularView<D> g;
+    const Vec<D, real>* acc_diss = nullptr;    ///< the leapfrog's dissipative parts, added to acc and acc_s
+    const Vec<D, real>* acc_s_diss = nullptr;
     GRANSPH_HD double operator()(index_t i) const {
       if (p.type[i] != static_cast<std::uint8_t>(ParticleType::fluid)) return 0.0;
-      double a2 = double(norm2(p.acc[i]));
+      double a2 = double(norm2(acc_diss ? p.acc[i] + acc_diss[i] : p.acc[i]));
       if (kTwoPhase) {
-        const double b2 = double(norm2(g.acc_s[i]));
+        const double b2 = double(norm2(acc_s_diss ? g.acc_s[i] + acc_s_diss[i] : g.acc_s[i]));
         if (b2 > a2) a2 = b2;
       }
       return a2;
@@ -492,12 +503,14 @@ class GranularSolver {
     kernels::GranularView<D> g;
     real rho_s;
     bool implicit_fluid;
+    const Vec<D, real>* acc_diss = nullptr;  ///< the leapfrog's dissipative accelerations (MaxAcc)
+    const Vec<D, real>* acc_s_diss = nullptr;
     GRANSPH_HD Maxima<4> operator()(index_t i) const {
       Maxima<4> m;
       m.v[0] = MaxSpeed{p, g, 0, real(0)}(i);
       const double vs = MaxSpeed{p, g, 1, real(1e-6)}(i);
       if (vs > m.v[0] || vs != vs) m.v[0] = vs;
-      m.v[1] = MaxAcc{p, g}(i);
+      m.v[1] = MaxAcc{p, g, acc_diss, acc_s_diss}(i);
       m.v[2] = MaxNu{p, g, rho_s, implicit_fluid}(i);
       m.v[3] = MaxSound2{g}(i);
       return m;
@@ -577,6 +590,13 @@ class GranularSolver {
                        kernels::GranularStrain<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{p, g, grid_, cs, ce, m_, nl});
     if constexpr (!kTwoPhase) parallel_for("dry_pressure", n_, DryPressure{p, g});
     for_walls(walls_, num_, n_, "granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_, nl});
+    if (leapfrog()) {  // the dissipative rates apart, for the leapfrog's lag
+      parallel_for_lanes("granular_rates", n_, L,
+                         kernels::GranularRates<D, kTwoPhase, true>{p, g, grid_, cs, ce, m_, alpha_av_, nl,
+                                                                    store_.acc_diss.data(), store_.acc_s_diss.data(),
+                                                                    store_.drho_diss.data()});
+      return;
+    }
     parallel_for_lanes("granular_rates", n_, L, kernels::GranularRates<D, kTwoPhase>{p, g, grid_, cs, ce, m_, alpha_av_, nl});
   }
 
@@ -598,6 +618,41 @@ class GranularSolver {
   };
 
  private:
+  /// True when the step is the one-evaluation leapfrog (Numerics::integrator = verlet, two_phase_verlet.cuh).
+  bool leapfrog() const { return num_.integrator == TimeIntegrator::verlet; }
+  /// One leapfrog step: one rates evaluation, then one update (with the end-of-step reduction in its kernel when the
+  /// dt is on the device); a forward Euler step at every multiple of Numerics::verlet_euler_interval and where there
+  /// is no level n - 1 (a fresh scene, or a checkpoint of a midpoint run). Checkpoints keep level n - 1, so a
+  /// resumed run is bit-identical to the uninterrupted one.
+  void leapfrog_step() {
+    const double dt_prev = dt_;  // the last step's dt: choose_dt() overwrites dt_ on the host path
+    if (nb_.due()) rebuild_neighbours();
+    evaluate();
+    choose_dt();
+    const bool euler = !leapfrog_has_prev_ || !(dt_prev > 0) ||
+                       steps_ % static_cast<std::uint64_t>(num_.verlet_euler_interval) == 0;
+    const kernels::GranularLeapfrogView<D> l{store_.vel0.data(),          store_.vel_s0.data(),
+                                             store_.rho0.data(),          store_.rho_carry_prev.data(),
+                                             store_.solid_volume0.data(), store_.solid_carry_prev.data(),
+                                             store_.acc_diss.data(),      store_.acc_s_diss.data(),
+                                             store_.drho_diss.data(),     store_.acc_diss_prev.data(),
+                                             store_.acc_s_diss_prev.data(), store_.drho_diss_prev.data()};
+    const kernels::GranularVerletStep<D, kTwoPhase> update{store_.view(), view(), l, grid_, m_,
+                                                           record_.stage_dt(1.0, dt_on_device_, dt_), real(dt_prev),
+                                                           euler};
+    {
+      profile::Scope prof("stage:integrate");
+      if (dt_on_device_) {  // the end-of-step reduction in the update's kernel: it reads only the particle updated
+        update_and_reduce_into("granular_verlet", n_, update,
+                               EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
+                               Maxima<4>::filled(0), MaxOf<4>(), record_.end());
+      } else {
+        parallel_for("granular_verlet", n_, update);
+      }
+    }
+    leapfrog_has_prev_ = true;
+    end_of_step(dt_on_device_);
+  }
   /// An implicit viscosity solve runs after the corrector: it needs the dt on the host, and it changes the state
   /// that the end-of-step reduction checks.
   bool implicit_solve_after_corrector() const {
@@ -632,7 +687,9 @@ class GranularSolver {
       return;
     }
     profile::Scope prof("stage:dt");
-    const DtMaxima maxima{store_.view(), view(), m_.rho_s, m_.implicit_fluid_viscosity};
+    const DtMaxima maxima{store_.view(), view(), m_.rho_s, m_.implicit_fluid_viscosity,
+                          leapfrog() ? store_.acc_diss.data() : nullptr,
+                          leapfrog() && kTwoPhase ? store_.acc_s_diss.data() : nullptr};
     if (num_.dt_on_device && !implicit_solve_after_corrector()) {
       // The choice runs in the reduction's last block (its epilogue): no launch of its own.
       transform_reduce_index_into(n_, maxima, Maxima<4>::filled(0), MaxOf<4>(), record_.dt_maxima(),
@@ -769,6 +826,7 @@ class GranularSolver {
   DtLimit limit_ = DtLimit::acoustic;
   StepRecordBuffer<4> record_;  // the step's dt and end-of-step reduction, on the device (Numerics::dt_on_device)
   bool dt_on_device_ = false;   // this step's dt is in record_, not yet in dt_
+  bool leapfrog_has_prev_ = false;  // the leapfrog's level n - 1 exists (else its next step is a forward Euler one)
 };
 
 }  // namespace gransph

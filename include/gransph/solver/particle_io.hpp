@@ -91,6 +91,14 @@ void add_checkpoint_field_views(FrameFields<D>& f) {
     f.views.push_back(
         io::make_field("leapfrog_density_rate_dissipative_prev", p.drho_diss_prev.data(), p.size(), 1, "kg/m^3/s"));
   }
+  if (p.vel_s_prev.size() == p.size() && p.size() > 0) {  // the two-phase leapfrog's solid level n - 1
+    const char* vol = D == 2 ? "m^2" : "m^3";
+    f.views.push_back(io::make_field("leapfrog_solid_velocity_prev", &p.vel_s_prev[0][0], p.size(), D, "m/s"));
+    f.views.push_back(io::make_field("leapfrog_solid_acceleration_dissipative_prev", &p.acc_s_diss_prev[0][0],
+                                     p.size(), D, "m/s^2"));
+    f.views.push_back(io::make_field("leapfrog_solid_volume_prev", p.solid_prev.data(), p.size(), 1, vol));
+    f.views.push_back(io::make_field("leapfrog_solid_volume_carry_prev", p.solid_carry_prev.data(), p.size(), 1, vol));
+  }
 }
 
 /// Rebuilds a particle set from a checkpoint (the fields make_field_views and add_checkpoint_field_views write).
@@ -117,6 +125,12 @@ HostParticles<D> particles_from_checkpoint(const io::Checkpoint& c) {
     p.rho_prev = c.field("leapfrog_density_prev").to_vector<real>();
     p.rho_carry_prev = c.field("leapfrog_density_carry_prev").to_vector<real>();
     p.drho_diss_prev = c.field("leapfrog_density_rate_dissipative_prev").to_vector<real>();
+  }
+  if (c.has_field("leapfrog_solid_velocity_prev")) {
+    vecs("leapfrog_solid_velocity_prev", p.vel_s_prev);
+    vecs("leapfrog_solid_acceleration_dissipative_prev", p.acc_s_diss_prev);
+    p.solid_prev = c.field("leapfrog_solid_volume_prev").to_vector<real>();
+    p.solid_carry_prev = c.field("leapfrog_solid_volume_carry_prev").to_vector<real>();
   }
   return p;
 }

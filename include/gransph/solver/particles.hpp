@@ -52,6 +52,10 @@ struct HostParticles {
   /// starts with a forward Euler step.
   std::vector<Vec<D, real>> vel_prev, acc_diss_prev;
   std::vector<real> rho_prev, rho_carry_prev, drho_diss_prev;
+  /// The two-phase leapfrog's level n - 1 of the solid (kernels/two_phase_verlet.cuh): velocity, Phi and its Kahan
+  /// carry, the lagged dissipative solid acceleration. Empty = absent, as above.
+  std::vector<Vec<D, real>> vel_s_prev, acc_s_diss_prev;
+  std::vector<real> solid_prev, solid_carry_prev;
 
   std::size_t size() const { return pos.size(); }
   /// Appends one particle; ids are assigned in order.
@@ -148,6 +152,12 @@ class ParticleStore {
       h.rho_prev = rho0.download();
       h.rho_carry_prev = rho_carry_prev.download();
       h.drho_diss_prev = drho_diss_prev.download();
+      if constexpr (Feat::two_phase) {
+        h.vel_s_prev = vel_s0.download();
+        h.acc_s_diss_prev = acc_s_diss_prev.download();
+        h.solid_prev = solid_volume0.download();
+        h.solid_carry_prev = solid_carry_prev.download();
+      }
     }
     return h;
   }
@@ -176,13 +186,26 @@ class ParticleStore {
   /// Allocates the leapfrog's fields (Numerics::integrator = verlet, kernels/verlet_integrate.cuh): level n - 1
   /// lives in vel0/rho0 (the midpoint scheme's predictor copies, unused by the leapfrog) and rho_carry_prev, the
   /// lagged dissipative rates in acc_diss_prev/drho_diss_prev, this step's in acc_diss/drho_diss. From here on the
-  /// sort carries level n - 1 and the lagged rates with the particles. 8 (2D) or 10 (3D) more reals per particle.
+  /// sort carries level n - 1 and the lagged rates with the particles. 8 (2D) or 10 (3D) more reals per particle;
+  /// two-phase (kernels/two_phase_verlet.cuh) also the solid's level n - 1 in vel_s0/solid_volume0 and
+  /// solid_carry_prev, and its lagged rates in acc_s_diss_prev/acc_s_diss (5 (2D) or 7 (3D) more).
   /// Returns true when `h` holds a level n - 1 (a leapfrog checkpoint), which is then uploaded.
   bool enable_leapfrog(const HostParticles<D>& h) {
     leapfrog_ = true;
     const std::size_t n = std::size_t(n_);
-    const bool has_prev = h.vel_prev.size() == n && h.acc_diss_prev.size() == n && h.rho_prev.size() == n &&
-                          h.rho_carry_prev.size() == n && h.drho_diss_prev.size() == n;
+    bool has_prev = h.vel_prev.size() == n && h.acc_diss_prev.size() == n && h.rho_prev.size() == n &&
+                    h.rho_carry_prev.size() == n && h.drho_diss_prev.size() == n;
+    if constexpr (Feat::two_phase) {
+      has_prev = has_prev && h.vel_s_prev.size() == n && h.acc_s_diss_prev.size() == n && h.solid_prev.size() == n &&
+                 h.solid_carry_prev.size() == n;
+      acc_s_diss.resize(n_);
+      fill(acc_s_diss, Vec<D, real>::zero());
+      upload_or_zero(vel_s0, has_prev ? h.vel_s_prev : std::vector<Vec<D, real>>{}, Vec<D, real>::zero());
+      upload_or_zero(acc_s_diss_prev, has_prev ? h.acc_s_diss_prev : std::vector<Vec<D, real>>{},
+                     Vec<D, real>::zero());
+      upload_or_zero(solid_volume0, has_prev ? h.solid_prev : std::vector<real>{}, real(0));
+      upload_or_zero(solid_carry_prev, has_prev ? h.solid_carry_prev : std::vector<real>{}, real(0));
+    }
     acc_diss.resize(n_);
     drho_diss.resize(n_);
     fill(acc_diss, Vec<D, real>::zero());
@@ -219,6 +242,12 @@ class ParticleStore {
       reorder_field(rho_carry_prev, tmp_real_, perm);
       reorder_field(acc_diss_prev, tmp_vec_, perm);
       reorder_field(drho_diss_prev, tmp_real_, perm);
+      if constexpr (Feat::two_phase) {
+        reorder_field(vel_s0, tmp_vec_, perm);
+        reorder_field(solid_volume0, tmp_real_, perm);
+        reorder_field(solid_carry_prev, tmp_real_, perm);
+        reorder_field(acc_s_diss_prev, tmp_vec_, perm);
+      }
     }
   }
 
@@ -232,6 +261,8 @@ class ParticleStore {
   DeviceBuffer<real> solid_volume, solid_volume0, solid_carry;  // allocated only when Feat::two_phase
   DeviceBuffer<Vec<D, real>> acc_diss, acc_diss_prev;           // allocated only by enable_leapfrog()
   DeviceBuffer<real> drho_diss, drho_diss_prev, rho_carry_prev;  // allocated only by enable_leapfrog()
+  DeviceBuffer<Vec<D, real>> acc_s_diss, acc_s_diss_prev;  // allocated only by enable_leapfrog(), two-phase
+  DeviceBuffer<real> solid_carry_prev;                      // allocated only by enable_leapfrog(), two-phase
 
  private:
   /// A field that may be absent on the host (an older checkpoint, a fresh scene): uploaded, or n_ zeros.

@@ -1,0 +1,118 @@
+/// @file two_phase_verlet.cuh
+/// @brief One rates evaluation per step for granular scenes: the leapfrog of verlet_integrate.cuh with both phases
+/// (Numerics::integrator = verlet; docs/numerics.md, "The two-phase leapfrog").
+///
+/// The rates pass (GranularRates with kSplit) writes the conservative rates C^n (fluid pressure and solid pressure
+/// gradients, the solid's convective term, continuity, the solid flux dPhi/dt, gravity) into acc/acc_s/drho/dsolid
+/// and the dissipative ones D^n (the fluid's and the solid's viscous sums, delta-SPH) into acc_diss/acc_s_diss/
+/// drho_diss. With span = dt^{n-1} + dt^n, for u in {u_f, u_s}, rho~ and Phi:
+///
+///   u^{n+1}   = u^{n-1}   + span (C^n + D^{n-1}),  then the drag over span, implicitly (backward Euler)
+///   rho~^{n+1} = rho~^{n-1} + span (Crho^n + Drho^{n-1})
+///   Phi^{n+1} = Phi^{n-1} + span dPhi^n                       (clamped to phi_max V, as in the midpoint scheme)
+///   r^{n+1}   = r^n + dt^n u_f^n + dt^n^2 / 2 (u_f^{n+1} - u_f^{n-1}) / span
+///
+/// and every euler_interval steps a forward Euler step from level n with C^n + D^n (span = dt^n). The drag's beta is
+/// taken at the slip of level n. The position uses the effective acceleration of the fluid, drag included.
+#pragma once
+
+#include "integrate.cuh"
+#include "two_phase_closures.cuh"
+
+namespace gransph::kernels {
+
+/// The leapfrog's level n - 1 and lagged rates of a granular scene (ParticleStore::enable_leapfrog).
+template <int D>
+struct GranularLeapfrogView {
+  Vec<D, real>* vel_prev;        ///< u_f^{n-1} (dry: the grains' velocity)
+  Vec<D, real>* vel_s_prev;      ///< u_s^{n-1} (two-phase)
+  real* rho_prev;                ///< rho~^{n-1}
+  real* rho_carry_prev;          ///< its Kahan carry (each parity chain keeps its own compensation)
+  real* solid_prev;              ///< Phi^{n-1} (two-phase)
+  real* solid_carry_prev;        ///< its Kahan carry (two-phase)
+  const Vec<D, real>* acc_diss;  ///< D^n of the fluid (dry: of the grains)
+  const Vec<D, real>* acc_s_diss;  ///< D^n of the solid (two-phase)
+  const real* drho_diss;         ///< D^n of rho~
+  Vec<D, real>* acc_diss_prev;   ///< D^{n-1}, advanced to D^n here
+  Vec<D, real>* acc_s_diss_prev;
+  real* drho_diss_prev;
+};
+
+template <int D, bool TwoPhase>
+struct GranularVerletStep {
+  ParticleView<D> p;
+  GranularView<D> g;
+  GranularLeapfrogView<D> l;
+  CellGrid<D, real> grid;
+  GranularModel<D> m;
+  StageDt step;   ///< dt^n
+  real dt_prev;   ///< dt^{n-1} (unused by an Euler step)
+  bool euler;
+  GRANSPH_HD void operator()(index_t a) const {
+    if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
+    const real dt = step.value();
+    if (p.type[a] == static_cast<std::uint8_t>(ParticleType::wall)) {
+      // Walls move only with their prescribed velocity (a gate being withdrawn); fixed walls have u = 0. Their
+      // density and pressure are rewritten by GranularWallsA before anything reads them.
+      const Vec<D, real> uw = p.vel[a];
+      if (norm2(uw) > real(0)) p.pos[a] = p.pos[a] + uw * dt;
+      return;
+    }
+    const real span = euler ? dt : dt_prev + dt;
+    // rho~
+    const real rho_n = p.rho[a];
+    const real carry_n = p.rho_carry[a];
+    real carry = euler ? carry_n : l.rho_carry_prev[a];
+    const real rho_base = euler ? rho_n : l.rho_prev[a];
+    const real drho_dn = l.drho_diss[a];
+    const real drho = p.drho[a] + (euler ? drho_dn : l.drho_diss_prev[a]);
+    const real rho_new = compensated_add(rho_base, span * drho, carry);
+    l.rho_prev[a] = rho_n;
+    l.rho_carry_prev[a] = carry_n;
+    l.drho_diss_prev[a] = drho_dn;
+    // the fluid (dry: the grains)
+    const Vec<D, real> uf_n = p.vel[a];
+    const Vec<D, real> uf_base = euler ? uf_n : l.vel_prev[a];
+    const Vec<D, real> df_n = l.acc_diss[a];
+    Vec<D, real> uf = uf_base + (p.acc[a] + (euler ? df_n : l.acc_diss_prev[a])) * span;
+    l.acc_diss_prev[a] = df_n;
+    if constexpr (TwoPhase) {
+      const Vec<D, real> us_n = p.vel_s[a];
+      const Vec<D, real> us_base = euler ? us_n : l.vel_s_prev[a];
+      const Vec<D, real> ds_n = l.acc_s_diss[a];
+      Vec<D, real> us = us_base + (g.acc_s[a] + (euler ? ds_n : l.acc_s_diss_prev[a])) * span;
+      l.acc_s_diss_prev[a] = ds_n;
+      const real phi = g.phi_s[a];
+      if (phi > m.phi_tiny) {
+        const real beta = closures::gidaspow_beta(phi, norm(us_n - uf_n), g.rho_f[a], m.nu_f, m.d_s);
+        closures::implicit_drag_update(rho_n, phi * m.rho_s, beta, span, uf, us, uf, us);
+      } else {
+        us = uf;
+      }
+      l.vel_s_prev[a] = us_n;
+      p.vel_s[a] = us;
+      // Phi: central in time, compensated on each parity chain; no floor at 0 (GranularStage says why)
+      const real Phi_n = p.solid_volume[a];
+      const real scarry_n = p.solid_carry[a];
+      real scarry = euler ? scarry_n : l.solid_carry_prev[a];
+      real Phi = compensated_add(euler ? Phi_n : l.solid_prev[a], span * g.dsolid[a], scarry);
+      const real Phi_max = m.phi_max * p.mass[a] / rho_new;
+      if (Phi > Phi_max) {
+        Phi = Phi_max;
+        scarry = 0;
+      }
+      l.solid_prev[a] = Phi_n;
+      l.solid_carry_prev[a] = scarry_n;
+      p.solid_volume[a] = Phi;
+      p.solid_carry[a] = scarry;
+    }
+    p.pos[a] = grid.wrap(
+        compensated_add(p.pos[a], uf_n * dt + (uf - uf_base) * (real(0.5) * dt * dt / span), p.pos_carry[a]));
+    l.vel_prev[a] = uf_n;
+    p.vel[a] = uf;
+    p.rho[a] = rho_new;
+    p.rho_carry[a] = carry;
+  }
+};
+
+}  // namespace gransph::kernels
