@@ -84,7 +84,26 @@ GRANSPH_INLINE real solid_pair_flux(real c, real phi_a, real phi_b, real phi_don
   return -c * lambda;
 }
 
-/// Pass 1, two-phase: V = m / rho~, phi_s = Phi / V (clamped to [0, phi_max]), rho_f = rho~ / (1 - phi_s), p_f (5.17).
+/// Pass 1's work for mixture particle a with state (rho~, Phi, u_f, u_s): V = m / rho~, phi_s = Phi / V (clamped to
+/// [0, phi_max]), rho_f = rho~ / (1 - phi_s), p_f (5.17), and its record. Shared by TwoPhaseState and the leapfrog's
+/// update (GranularVerletStep), which calls it with the values it has just stored: the same operations on the same
+/// values, so the two give the same bits.
+template <int D>
+GRANSPH_INLINE void set_two_phase_state(const ParticleView<D>& p, const GranularView<D>& g,
+                                        const GranularModel<D>& m, index_t a, real rho, real Phi,
+                                        const Vec<D, real>& uf, const Vec<D, real>& us) {
+  const real V = p.mass[a] / rho;
+  real phi = Phi / V;
+  phi = phi < real(0) ? real(0) : (phi > m.phi_max ? m.phi_max : phi);
+  g.phi_s[a] = phi;
+  const real rf = rho / (real(1) - phi);
+  g.rho_f[a] = rf;
+  const real pf = m.eos.pressure(rf);
+  p.pressure[a] = pf;
+  if (g.pair) g.pair[a] = PairState<D>{p.mass[a], rho, pf, phi, uf, us};
+}
+
+/// Pass 1, two-phase: set_two_phase_state of every mixture particle; a wall gets phi_s = 0 and its record.
 template <int D>
 struct TwoPhaseState {
   ParticleView<D> p;
@@ -97,15 +116,7 @@ struct TwoPhaseState {
       if (g.pair) g.pair[a] = PairState<D>{-p.mass[a], p.rho[a], p.pressure[a], real(0), p.vel[a], p.vel_s[a]};
       return;
     }
-    const real V = p.mass[a] / p.rho[a];
-    real phi = p.solid_volume[a] / V;
-    phi = phi < real(0) ? real(0) : (phi > m.phi_max ? m.phi_max : phi);
-    g.phi_s[a] = phi;
-    const real rf = p.rho[a] / (real(1) - phi);
-    g.rho_f[a] = rf;
-    const real pf = m.eos.pressure(rf);
-    p.pressure[a] = pf;
-    if (g.pair) g.pair[a] = PairState<D>{p.mass[a], p.rho[a], pf, phi, p.vel[a], p.vel_s[a]};
+    set_two_phase_state(p, g, m, a, p.rho[a], p.solid_volume[a], p.vel[a], p.vel_s[a]);
   }
 };
 

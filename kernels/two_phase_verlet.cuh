@@ -48,6 +48,11 @@ struct GranularVerletStep {
   StageDt step;   ///< dt^n
   real dt_prev;   ///< dt^{n-1} (unused by an Euler step)
   bool euler;
+  /// Two-phase: the update also does the next evaluation's TwoPhaseState work for the mixture particle it updates
+  /// (set_two_phase_state, from the values it stores), so that pass may be skipped unless the particles are re-sorted
+  /// in between (GranularSolver::state_current_). A wall's state is left: its phi_s is 0 already, its record's
+  /// velocities do not change here, and GranularWallsA rewrites its density and pressure.
+  bool write_state = false;
   GRANSPH_HD void operator()(index_t a) const {
     if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
     const real dt = step.value();
@@ -105,6 +110,7 @@ struct GranularVerletStep {
       l.solid_carry_prev[a] = scarry_n;
       p.solid_volume[a] = Phi;
       p.solid_carry[a] = scarry;
+      if (write_state) set_two_phase_state(p, g, m, a, rho_new, Phi, uf, us);
     }
     p.pos[a] = grid.wrap(
         compensated_add(p.pos[a], uf_n * dt + (uf - uf_base) * (real(0.5) * dt * dt / span), p.pos_carry[a]));

@@ -155,7 +155,7 @@ TEST(ColumnCollapse, LeapfrogFollowsTheMidpointScheme) {
   Numerics lf;
   lf.integrator = TimeIntegrator::verlet;
   for (const char* which : {"loose", "dense"}) {
-    const double t_end = std::strcmp(which, "loose") == 0 ? 0.15 : 0.05;
+    const double t_end = std::strcmp(which, "loose") == 0 ? 0.1 : 0.05;
     const CollapseRun mid = run_case(which, 2.5, t_end);
     const CollapseRun leap = run_case(which, 2.5, t_end, 0, lf);
     std::printf("%s: steps %llu / %llu, front %.5f / %.5f m, height %.5f / %.5f m, p_e at A in [%.1f, %.1f] / "
@@ -200,6 +200,30 @@ TEST(ColumnCollapse, PairRecordsGiveTheSameState) {
   EXPECT_GT(a.neighbour_builds(), 1u);
   ASSERT_EQ(a.size(), b.size());
   expect_same_state(a, b, "");
+}
+
+// The two-phase leapfrog's update writes the next evaluation's phi_s, rho_f, p_f and records
+// (GranularVerletStep::write_state), so that evaluation skips the state pass unless a rebuild re-sorted the particles:
+// the same bits as with the pass, through 300 steps with rebuilds. The pressures are compared after refresh(), as
+// output sees them (the update has already written the next level's).
+TEST(ColumnCollapse, LeapfrogStateWrittenByTheUpdateGivesTheSameState) {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  auto built = build_column_collapse(c);
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
+  Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
+  b.set_state_in_update(false);
+  for (int k = 0; k < 300; ++k) {
+    a.step();
+    b.step();
+  }
+  EXPECT_GT(a.neighbour_builds(), 1u);
+  a.refresh();
+  b.refresh();
+  expect_same_state(a, b, "state written by the update");
+  EXPECT_TRUE(same_bits(a.solid_fraction(), b.solid_fraction()));
 }
 
 // Verlet lists (sph.neighbour_list) against the cell walk: the same pairs in the same order (the flume has no

@@ -72,6 +72,10 @@ struct Numerics {
   /// reduction, in one copy (step_record.hpp: one host round trip per step instead of two; the same dt to the bit).
   /// With an implicit viscosity (whose solves need the dt on the host first) the step keeps the host path.
   bool dt_on_device = true;
+  /// With the dt on the device, the end-of-step reduction (watchdog, skin check, largest speeds) runs inside the
+  /// update's kernel (update_and_reduce_into) instead of as a pass of its own; the same values either way. For the
+  /// A/B of docs/performance.md (session 18: it cost SPHERIC 2 % and the 2D dam break 7 % on the H100).
+  bool fused_end_reduction = true;
 
   /// The skin rule's margin (skin_margin_steps, or by the integrator when it is negative).
   double skin_margin_for(TimeIntegrator i) const {
@@ -515,7 +519,7 @@ class FluidSolver {
                                         records_in_update_ ? pair_.data() : nullptr, model_.eos};
     {
       profile::Scope prof("stage:integrate");
-      if (dt_on_device_) {  // the end-of-step reduction in the update's kernel: it reads only the particle updated
+      if (fused_end()) {  // the end-of-step reduction in the update's kernel: it reads only the particle updated
         update_and_reduce_into("verlet", n_, update, EndOfStep{v, domain_, nb_.reference_data()},
                                Maxima<4>::filled(0), MaxOf<4>(), record_.end());
       } else {
@@ -524,7 +528,7 @@ class FluidSolver {
     }
     leapfrog_has_prev_ = true;
     records_current_ = update.pair != nullptr;
-    end_of_step(dt_on_device_);
+    end_of_step(fused_end());
   }
   /// The dt of this step: on the host (fixed dt between check steps, or Numerics::dt_on_device off), or left on the
   /// device in the step record (the stages read it there; end_of_step() reads it back).
@@ -558,6 +562,8 @@ class FluidSolver {
     return transform_reduce_index(n_, EndOfStep{store_.view(), domain_, nb_.reference_data()},
                                   Maxima<4>::filled(0), MaxOf<4>());
   }
+  /// The end-of-step reduction runs in the update's kernel (Numerics::fused_end_reduction, with the dt on the device).
+  bool fused_end() const { return dt_on_device_ && num_.fused_end_reduction; }
   /// A stage's dt: `fraction` of the step's dt, from the host or the step record.
   StageDt stage_dt(double fraction) { return record_.stage_dt(fraction, dt_on_device_, dt_); }
   /// The watchdog and the neighbour skin check, in one reduction; with the dt chosen on the device, its read-back

@@ -138,7 +138,7 @@ class GranularSolver {
     evaluate();
     // With the dt on the device (never with an implicit solve, which changes the state after the corrector), the
     // end-of-step reduction runs in the corrector's kernel.
-    const bool reduced = dt_on_device_ && !implicit_solve_after_corrector();
+    const bool reduced = dt_on_device_ && num_.fused_end_reduction && !implicit_solve_after_corrector();
     stage(1.0, 1, reduced);
     if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
     if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_), drag_beta_.allocated());
@@ -177,6 +177,9 @@ class GranularSolver {
   index_t implicit_stored_couplings() const { return cg_ell_count_.allocated() ? cg_ell_capacity_ : 0; }
   /// True when the neighbour loops read the packed records (numerics.pair_records, two-phase scenes).
   bool pair_records() const { return pair_.allocated(); }
+  /// Two-phase leapfrog: whether its update also writes the next evaluation's phi_s, rho_f, p_f and records
+  /// (kernels::GranularVerletStep::write_state; default on), for the A/B of the same-bits test.
+  void set_state_in_update(bool on) { state_in_update_ = on; }
   /// Iterations queued so far (>= implicit_iterations_total(); the excess did nothing).
   std::uint64_t implicit_iterations_queued() const { return cg_queued_iterations_; }
 
@@ -287,6 +290,7 @@ class GranularSolver {
   /// Restores the neighbour lists of a checkpoint (call after set_clock) so the resumed run is bit-identical.
   void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref) {
     nb_.restore(store_, ref);
+    state_current_ = false;
     walls_.update(store_.view().type, n_);
     if (nb_.due()) return;
     const auto m = end_of_step_maxima();
@@ -302,11 +306,13 @@ class GranularSolver {
   /// with it in the integrator.
   void set_wall_velocity(index_t first, index_t last, const Vec<D, real>& u) {
     parallel_for("set_wall_velocity", n_, WallEdit{store_.view(), first, last, u, Vec<D, real>::zero()});
+    state_current_ = false;  // the walls' records hold their velocity
   }
   /// Moves the wall particles whose id is in [first, last) by dx at once (a gate removed instantly: it is lifted
   /// out of the material, where it has no neighbours).
   void translate_walls(index_t first, index_t last, const Vec<D, real>& dx) {
     parallel_for("translate_walls", n_, WallEdit{store_.view(), first, last, Vec<D, real>::zero(), dx});
+    state_current_ = false;
     nb_.force();  // the moved walls are far from their cells
   }
   struct WallEdit {
@@ -569,6 +575,7 @@ class GranularSolver {
   void rebuild_neighbours() {
     profile::Scope prof("stage:neighbours");
     nb_.rebuild(store_);
+    state_current_ = false;  // re-sorted: the derived fields and records are in the old order
     walls_.update(store_.view().type, n_);
     // Derived fields are recomputed by evaluate(); the solid-velocity ghosts too.
   }
@@ -580,7 +587,11 @@ class GranularSolver {
     const index_t* ce = nb_.cell_end();
     const NeighbourListView nl = nb_.list();
     if constexpr (kTwoPhase) {
-      parallel_for("two_phase_state", n_, kernels::TwoPhaseState<D>{p, g, m_});
+      if (state_current_) {  // the last leapfrog update did TwoPhaseState's work
+        state_current_ = false;
+      } else {
+        parallel_for("two_phase_state", n_, kernels::TwoPhaseState<D>{p, g, m_});
+      }
     } else {
       parallel_for("dry_state", n_, DryState{p, g, m_.rho_s});
     }
@@ -631,6 +642,7 @@ class GranularSolver {
     choose_dt();
     const bool euler = !leapfrog_has_prev_ || !(dt_prev > 0) ||
                        steps_ % static_cast<std::uint64_t>(num_.verlet_euler_interval) == 0;
+    const bool reduced = dt_on_device_ && num_.fused_end_reduction;  // (the leapfrog has no implicit solve)
     const kernels::GranularLeapfrogView<D> l{store_.vel0.data(),          store_.vel_s0.data(),
                                              store_.rho0.data(),          store_.rho_carry_prev.data(),
                                              store_.solid_volume0.data(), store_.solid_carry_prev.data(),
@@ -639,10 +651,10 @@ class GranularSolver {
                                              store_.acc_s_diss_prev.data(), store_.drho_diss_prev.data()};
     const kernels::GranularVerletStep<D, kTwoPhase> update{store_.view(), view(), l, grid_, m_,
                                                            record_.stage_dt(1.0, dt_on_device_, dt_), real(dt_prev),
-                                                           euler};
+                                                           euler, kTwoPhase && state_in_update_};
     {
       profile::Scope prof("stage:integrate");
-      if (dt_on_device_) {  // the end-of-step reduction in the update's kernel: it reads only the particle updated
+      if (reduced) {  // the end-of-step reduction in the update's kernel: it reads only the particle updated
         update_and_reduce_into("granular_verlet", n_, update,
                                EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
                                Maxima<4>::filled(0), MaxOf<4>(), record_.end());
@@ -651,7 +663,8 @@ class GranularSolver {
       }
     }
     leapfrog_has_prev_ = true;
-    end_of_step(dt_on_device_);
+    state_current_ = update.write_state;
+    end_of_step(reduced);
   }
   /// An implicit viscosity solve runs after the corrector: it needs the dt on the host, and it changes the state
   /// that the end-of-step reduction checks.
@@ -827,6 +840,8 @@ class GranularSolver {
   StepRecordBuffer<4> record_;  // the step's dt and end-of-step reduction, on the device (Numerics::dt_on_device)
   bool dt_on_device_ = false;   // this step's dt is in record_, not yet in dt_
   bool leapfrog_has_prev_ = false;  // the leapfrog's level n - 1 exists (else its next step is a forward Euler one)
+  bool state_in_update_ = true;     // the leapfrog's update writes the state pass's fields (set_state_in_update)
+  bool state_current_ = false;      // ... and the last one did, with no re-sort since: the next evaluation skips it
 };
 
 }  // namespace gransph
