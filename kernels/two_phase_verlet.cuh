@@ -38,6 +38,9 @@ struct GranularLeapfrogView {
   real* drho_diss_prev;
 };
 
+/// The per-particle update of one leapfrog (or, with `euler`, forward Euler) step of a granular scene: the rates pass
+/// (GranularRates with kSplit) wrote C^n into acc/acc_s/drho/dsolid and D^n into the view's acc_diss/acc_s_diss/
+/// drho_diss; level n - 1 and D^{n-1} are in the view and are advanced to level n here.
 template <int D, bool TwoPhase>
 struct GranularVerletStep {
   ParticleView<D> p;

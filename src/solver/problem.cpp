@@ -58,12 +58,12 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
   p.add_bool("gpu.dt_on_device", true,
              "choose the time step on the device and read it back with the end-of-step check, in one copy (one host "
              "round trip per step instead of two; the same dt; see docs/performance.md)");
-  p.add_bool("gpu.fused_end_reduction", true,
+  p.add_bool("gpu.fused_end_reduction", false,
              "with gpu.dt_on_device: run the end-of-step check (watchdog, neighbour skin, largest speeds) inside the "
              "update's kernel instead of as a pass of its own (the same values; see docs/performance.md)");
   p.add_int("gpu.lanes", 0, "-",
             "GPU threads per particle in the neighbour loops (1, 2, 4 ... 32: a team shares the loop; 0 = by size: 4 "
-            "below 65 536 particles, 2 below 2 097 152, else 1; ignored on the CPU; see docs/performance.md)",
+            "below 65 536 particles, 2 below 2 097 152 (3D: 4), else 1; ignored on the CPU; see docs/performance.md)",
             0, 32);
   p.add_int("gpu.wall_lanes", 8, "-",
             "GPU threads per wall particle in the wall passes over the wall list (1, 2, 4 ... 32; ignored on the CPU)",

@@ -174,7 +174,8 @@ TEST(ColumnCollapse, LeapfrogFollowsTheMidpointScheme) {
       EXPECT_NEAR(leap.p_min, mid.p_min, 0.1 * std::fabs(mid.p_min));
     }
     EXPECT_EQ(leap.fluid_mass, leap.fluid_mass0) << which;
-    EXPECT_LT(std::fabs(leap.solid_volume - leap.solid_volume0), (sizeof(real) == 4 ? 1e-7 : 1e-10) * leap.solid_volume0)
+    const double tol = sizeof(real) == 4 ? 1e-7 : 1e-10;
+    EXPECT_LT(std::fabs(leap.solid_volume - leap.solid_volume0), tol * leap.solid_volume0)
         << which;
   }
 }

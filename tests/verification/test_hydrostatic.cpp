@@ -109,6 +109,9 @@ TEST(Hydrostatic, LaneCountsMustBePowersOfTwo) {
   EXPECT_EQ(auto_lanes(108090), 2);
   EXPECT_EQ(auto_lanes(1379293), 2);
   EXPECT_EQ(auto_lanes(6744090), 1);
+  EXPECT_EQ(auto_lanes(1379293, 3), 4);  // 3D, ~256 neighbours: SPHERIC's fastest (session 18)
+  EXPECT_EQ(auto_lanes(27840, 3), 4);
+  EXPECT_EQ(auto_lanes(6744090, 3), 1);
   EXPECT_TRUE(auto_wall_list(108090, 3000));
   EXPECT_FALSE(auto_wall_list(1379293, 560000));
   Numerics n;

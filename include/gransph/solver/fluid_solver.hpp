@@ -30,7 +30,7 @@ namespace gransph {
 /// The time integration scheme.
 enum class TimeIntegrator : int {
   midpoint = 0,  ///< predictor-corrector (integrate.cuh): two rates evaluations per step
-  verlet = 1     ///< leapfrog with lagged dissipation (verlet_integrate.cuh): one evaluation; single-phase only
+  verlet = 1     ///< leapfrog with lagged dissipation (verlet_integrate.cuh; two_phase_verlet.cuh): one evaluation
 };
 
 /// Time-step control and neighbour-search numerics.
@@ -74,8 +74,9 @@ struct Numerics {
   bool dt_on_device = true;
   /// With the dt on the device, the end-of-step reduction (watchdog, skin check, largest speeds) runs inside the
   /// update's kernel (update_and_reduce_into) instead of as a pass of its own; the same values either way. For the
-  /// A/B of docs/performance.md (session 18: it cost SPHERIC 2 % and the 2D dam break 7 % on the H100).
-  bool fused_end_reduction = true;
+  /// A/B of docs/performance.md: on one binary it made no difference on the H100 (SPHERIC, the 2D dam break: 0.0 %;
+  /// the 2D collapse, leapfrog or midpoint: +0.3 to +1.4 %), so it is off by default (session 18).
+  bool fused_end_reduction = false;
 
   /// The skin rule's margin (skin_margin_steps, or by the integrator when it is negative).
   double skin_margin_for(TimeIntegrator i) const {
@@ -204,7 +205,7 @@ class FluidSolver {
                   num_.skin_margin_for(num_.integrator), num_.wall_rows_fluid_only);
     n_ = store_.size();
     const index_t walls = count_walls(particles.type);
-    resolve_teams(num_, n_, walls);
+    resolve_teams(num_, n_, walls, D);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
     if (num_.pair_records) pair_.resize(n_);  // written by every pressure update before a neighbour loop reads it

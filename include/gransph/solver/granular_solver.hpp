@@ -83,7 +83,7 @@ class GranularSolver {
                   num_.skin_margin_for(num_.integrator), num_.wall_rows_fluid_only);
     n_ = store_.size();
     const index_t walls = count_walls(p.type);
-    resolve_teams(num_, n_, walls);
+    resolve_teams(num_, n_, walls, D);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
     // Derived fields; the fluid and relative-motion ones only in two-phase scenes.
