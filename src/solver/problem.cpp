@@ -25,10 +25,11 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
                "with the dissipative terms lagged one step: one evaluation per step; granular scenes with the explicit "
                "viscous schemes only; see docs/numerics.md)",
                {"midpoint", "verlet"});
-  p.add_int("time.verlet_euler_interval", 40, "-",
+  p.add_int("time.verlet_euler_interval", 0, "-",
             "with time.integrator = verlet: a forward Euler step at every step number that is a multiple of this "
-            "(and at the start of a run without the leapfrog's earlier level), which re-couples its two parity chains",
-            1);
+            "(and at the start of a run without the leapfrog's earlier level), which re-couples its two parity "
+            "chains; 0 = by scene: 40 single-phase, 4 granular (docs/numerics.md)",
+            0);
   p.add_real("time.dt_min", 1e-12, "s", "the run stops with an error if the adaptive dt falls below this", 0.0);
   p.add_real("sph.h_factor", default_h_factor, "-", "smoothing length h = h_factor * particle spacing (support 2h)", 0.5, 4.0);
   p.add_string("sph.kernel", "wendland", "smoothing kernel", {"wendland", "cubic"});

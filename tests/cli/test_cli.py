@@ -582,10 +582,10 @@ class CliCase(unittest.TestCase):
         self.expect_collapse_resume([])
 
     def test_collapse_resume_verlet(self):
-        """The two-phase leapfrog: its checkpoint keeps both phases' earlier level and lagged dissipative rates, and
-        the checkpoint's step (500) is not one of its Euler steps (every 40th), so the resumed run continues the
-        leapfrog mid-chain, bit-identical to the uninterrupted one."""
-        self.expect_collapse_resume(["--time.integrator", "verlet"])
+        """The two-phase leapfrog: its checkpoint keeps both phases' earlier level and lagged dissipative rates. With
+        an Euler step every 40th (the granular default is every 4th) the checkpoint's step (500) is not one of them, so
+        the resumed run continues the leapfrog mid-chain, bit-identical to the uninterrupted one."""
+        self.expect_collapse_resume(["--time.integrator", "verlet", "--time.verlet_euler_interval", "40"])
 
     def expect_collapse_resume(self, extra):
         if h5py is None:

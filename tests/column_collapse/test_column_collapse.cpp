@@ -205,18 +205,25 @@ TEST(ColumnCollapse, PairRecordsGiveTheSameState) {
 
 // The two-phase leapfrog's update writes the next evaluation's phi_s, rho_f, p_f and records
 // (GranularVerletStep::write_state), so that evaluation skips the state pass unless a rebuild re-sorted the particles:
-// the same bits as with the pass, through 300 steps with rebuilds. The pressures are compared after refresh(), as
-// output sees them (the update has already written the next level's).
+// the same bits as with the pass, through 300 steps with rebuilds and a gate that starts to rise at step 50
+// (set_wall_velocity changes the walls' records). The pressures are compared after refresh(), as output sees them
+// (the update has already written the next level's).
 TEST(ColumnCollapse, LeapfrogStateWrittenByTheUpdateGivesTheSameState) {
   auto c = ColumnCollapseConfig::paper("loose");
   c.dp = 6e-3;
+  c.gate_open_time = 10;  // a gate in the scene (lifted below, not removed)
   auto built = build_column_collapse(c);
+  ASSERT_GT(built.gate_last, built.gate_first);
   Numerics n;
   n.integrator = TimeIntegrator::verlet;
   Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
   Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
   b.set_state_in_update(false);
   for (int k = 0; k < 300; ++k) {
+    if (k == 50) {  // the gate rises at 1 m/s
+      a.set_wall_velocity(built.gate_first, built.gate_last, Vec<2, real>{{0, real(1)}});
+      b.set_wall_velocity(built.gate_first, built.gate_last, Vec<2, real>{{0, real(1)}});
+    }
     a.step();
     b.step();
   }

@@ -38,6 +38,31 @@ TEST(DryCollapse, RunsToRest) {
   EXPECT_LT(d.kinetic_solid, 2e-3 * ke_max);   // at rest, up to a slow creep of the surface layer
 }
 
+// The leapfrog (time.integrator = verlet) in the dry solver: the viscous and artificial-viscosity sums lagged by one
+// step (GranularRates<2, false, true>, GranularVerletStep<2, false>). The collapse's runout after 0.5 s follows the
+// midpoint scheme's (0.33995 against 0.33959 m, a tenth of dp, on the CPU) and the mass is exact.
+TEST(DryCollapse, LeapfrogFollowsTheMidpointScheme) {
+  DryCollapseConfig c;
+  auto s = build_dry_collapse(c);
+  Numerics lf;
+  lf.integrator = TimeIntegrator::verlet;
+  GranularSolver<Features<2, Phases::dry_granular>> mid(s.particles, s.domain, s.model, Numerics{}, s.alpha_av);
+  GranularSolver<Features<2, Phases::dry_granular>> leap(s.particles, s.domain, s.model, lf, s.alpha_av);
+  const auto d0 = leap.diagnostics();
+  while (mid.time() < 0.5) mid.step();
+  while (leap.time() < 0.5) leap.step();
+  mid.refresh();
+  leap.refresh();
+  const double r_mid = dry_runout(mid.snapshot(), mid.solid_fraction(), c.dp, 0.3);
+  const double r_leap = dry_runout(leap.snapshot(), leap.solid_fraction(), c.dp, 0.3);
+  std::printf("dry collapse at 0.5 s: runout %.5f m (midpoint, %llu steps), %.5f m (leapfrog, %llu steps)\n", r_mid,
+              static_cast<unsigned long long>(mid.steps()), r_leap, static_cast<unsigned long long>(leap.steps()));
+  EXPECT_GT(r_leap, 2 * c.column_width);
+  EXPECT_NEAR(r_leap, r_mid, 0.5 * c.dp);
+  EXPECT_NEAR(double(leap.steps()), double(mid.steps()), 0.02 * double(mid.steps()));
+  EXPECT_NEAR(leap.diagnostics().solid_volume, d0.solid_volume, 1e-12 * d0.solid_volume);
+}
+
 // The dry solver's time step chosen on the device (Numerics::dt_on_device: no sound speed, c = the solid wave speed)
 // against the host's: the same dt at every step and the same state, through 400 steps of the collapse.
 TEST(DryCollapse, DtOnDeviceGivesTheSameState) {

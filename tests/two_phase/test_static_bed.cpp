@@ -178,18 +178,21 @@ TEST(StaticBed, LeapfrogStaysStatic) {
 // The leapfrog lags the dissipative rates by a step, which an implicit viscosity solve after the step cannot join:
 // the solver refuses the combination by name.
 TEST(StaticBed, LeapfrogRefusesTheImplicitViscosity) {
-  StaticBedConfig c;
-  c.material.implicit_viscosity = true;
-  c.material.nu_max = 10;
-  auto s = build_static_bed<2>(c);
-  Numerics n;
-  n.integrator = TimeIntegrator::verlet;
-  try {
-    GranularSolver<Features<2, Phases::two_phase, false, true>> solver(s.particles, s.domain, s.model, n);
-    FAIL() << "the two-phase solver accepted time.integrator = verlet with the implicit solid viscosity";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("time.integrator = verlet needs the explicit viscous schemes"),
-              std::string::npos)
-        << e.what();
+  for (bool fluid : {false, true}) {
+    StaticBedConfig c;
+    c.material.nu_max = 10;
+    auto s = build_static_bed<2>(c);
+    (fluid ? s.model.implicit_fluid_viscosity : s.model.implicit_viscosity) = true;
+    Numerics n;
+    n.integrator = TimeIntegrator::verlet;
+    try {
+      GranularSolver<Features<2, Phases::two_phase, false, true>> solver(s.particles, s.domain, s.model, n);
+      ADD_FAILURE() << "the two-phase solver accepted time.integrator = verlet with the implicit "
+                    << (fluid ? "fluid" : "solid") << " viscosity";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("time.integrator = verlet needs the explicit viscous schemes"),
+                std::string::npos)
+          << e.what();
+    }
   }
 }

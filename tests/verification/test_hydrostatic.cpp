@@ -105,22 +105,29 @@ TEST(Hydrostatic, LaneCountsMustBePowersOfTwo) {
   EXPECT_EQ(numerics_from(p).wall_lanes, 8);
   EXPECT_EQ(numerics_from(p).wall_list, -1);
   // The measured defaults (docs/performance.md, fast path steps 3-4).
-  EXPECT_EQ(auto_lanes(27840), 4);
-  EXPECT_EQ(auto_lanes(108090), 2);
-  EXPECT_EQ(auto_lanes(1379293), 2);
-  EXPECT_EQ(auto_lanes(6744090), 1);
+  EXPECT_EQ(auto_lanes(27840, 2), 4);
+  EXPECT_EQ(auto_lanes(108090, 2), 2);
+  EXPECT_EQ(auto_lanes(1379293, 2), 2);
+  EXPECT_EQ(auto_lanes(6744090, 2), 1);
   EXPECT_EQ(auto_lanes(1379293, 3), 4);  // 3D, ~256 neighbours: SPHERIC's fastest (session 18)
+  // The leapfrog's Euler interval by scene (time.verlet_euler_interval 0), or as given.
+  EXPECT_EQ(numerics_from(p).verlet_euler_interval, 0);
+  EXPECT_EQ(Numerics{}.euler_interval_for(false), 40);
+  EXPECT_EQ(Numerics{}.euler_interval_for(true), 4);
+  Numerics given;
+  given.verlet_euler_interval = 7;
+  EXPECT_EQ(given.euler_interval_for(true), 7);
   EXPECT_EQ(auto_lanes(27840, 3), 4);
   EXPECT_EQ(auto_lanes(6744090, 3), 1);
   EXPECT_TRUE(auto_wall_list(108090, 3000));
   EXPECT_FALSE(auto_wall_list(1379293, 560000));
   Numerics n;
-  resolve_teams(n, 27840, 1000);
+  resolve_teams(n, 27840, 1000, 2);
   EXPECT_EQ(n.lanes, 4);
   EXPECT_EQ(n.wall_list, 1);
   n.lanes = 1;
   n.wall_list = 0;
-  resolve_teams(n, 27840, 1000);  // explicit choices are kept
+  resolve_teams(n, 27840, 1000, 2);  // explicit choices are kept
   EXPECT_EQ(n.lanes, 1);
   EXPECT_EQ(n.wall_list, 0);
   p.set_string("gpu.wall_list", "off");

@@ -36,7 +36,8 @@ enum class TimeIntegrator : int {
 /// Time-step control and neighbour-search numerics.
 struct Numerics {
   TimeIntegrator integrator = TimeIntegrator::midpoint;
-  int verlet_euler_interval = 40;  ///< verlet: a forward Euler step at every multiple of this step number
+  /// verlet: a forward Euler step at every multiple of this step number; 0 = by scene (euler_interval_for()).
+  int verlet_euler_interval = 0;
   double cfl_acoustic = 0.25;  ///< dt <= C h / (c0 + |u|max)
   double cfl_force = 0.25;     ///< dt <= C sqrt(h / |a|max)
   double cfl_viscous = 0.125;  ///< dt <= C h^2 / nu
@@ -57,7 +58,7 @@ struct Numerics {
   /// read a wall's row, and they skip wall neighbours (the same pairs are visited, in the same order).
   bool wall_rows_fluid_only = true;
   bool wall_no_tension = true;      ///< Adami walls: extrapolated fluid pressure floored at p_background
-  int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n)
+  int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n, dim)
   int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
   int wall_list = -1;  ///< 1: wall passes over the wall list; 0: over all particles (the reference); -1: auto
   /// The pressure pass (single-phase) or the state pass (two-phase) packs what the neighbour loops read of a
@@ -75,13 +76,25 @@ struct Numerics {
   /// With the dt on the device, the end-of-step reduction (watchdog, skin check, largest speeds) runs inside the
   /// update's kernel (update_and_reduce_into) instead of as a pass of its own; the same values either way. For the
   /// A/B of docs/performance.md: on one binary it made no difference on the H100 (SPHERIC, the 2D dam break: 0.0 %;
-  /// the 2D collapse, leapfrog or midpoint: +0.3 to +1.4 %), so it is off by default (session 18).
+  /// the 2D collapse, leapfrog or midpoint: the fused form 0.3 to 1.4 % slower), so it is off by default (session 18).
   bool fused_end_reduction = false;
 
   /// The skin rule's margin (skin_margin_steps, or by the integrator when it is negative).
   double skin_margin_for(TimeIntegrator i) const {
     if (skin_margin_steps >= 0) return skin_margin_steps;
     return i == TimeIntegrator::verlet ? 0.0 : 2.0;
+  }
+
+  /// The leapfrog's Euler interval: verlet_euler_interval, or by scene where it is 0. Single-phase 40. Granular 4:
+  /// with 40 the two-phase leapfrog's pore pressure in a deposit was ~3x noisier than the midpoint scheme's (its
+  /// parasitic mode; every 4th step gives the midpoint's level, docs/numerics.md, session 18).
+  int euler_interval_for(bool granular) const {
+    return verlet_euler_interval > 0 ? verlet_euler_interval : (granular ? 4 : 40);
+  }
+  /// Whether leapfrog step `step` is a forward Euler step: every euler_interval_for() steps, and where there is no
+  /// level n - 1 or no previous dt (a fresh scene, a checkpoint of a midpoint run).
+  bool leapfrog_euler(std::uint64_t step, bool has_prev, double dt_prev, bool granular) const {
+    return !has_prev || !(dt_prev > 0) || step % static_cast<std::uint64_t>(euler_interval_for(granular)) == 0;
   }
 
   /// The time-step rule as plain numbers (for the device).
@@ -210,7 +223,8 @@ class FluidSolver {
     walls_.update(store_.view().type, n_);
     if (num_.pair_records) pair_.resize(n_);  // written by every pressure update before a neighbour loop reads it
     if (leapfrog()) {
-      if (num_.verlet_euler_interval < 1) throw std::invalid_argument("time.verlet_euler_interval must be >= 1");
+      if (num_.verlet_euler_interval < 0)
+        throw std::invalid_argument("time.verlet_euler_interval must be >= 0 (0: by scene)");
       leapfrog_has_prev_ = store_.enable_leapfrog(particles);
     }
   }
@@ -502,15 +516,14 @@ class FluidSolver {
                                               pair_.data(), nb_.list()});
   }
   /// One leapfrog step (kernels/verlet_integrate.cuh): one rates evaluation, then one update; a forward Euler
-  /// step at every step number that is a multiple of Numerics::verlet_euler_interval, and where there is no level
+  /// step at every step number that is a multiple of Numerics::euler_interval_for(), and where there is no level
   /// n - 1 (a fresh scene, or a checkpoint of a midpoint run). The schedule follows the step count, and checkpoints
   /// keep level n - 1 (HostParticles::vel_prev ...), so a resumed run is bit-identical to the uninterrupted one.
   void leapfrog_step() {
     const double dt_prev = dt_;  // the last step's dt: choose_dt() overwrites dt_ on the host path
     compute_rates();
     choose_dt();
-    const bool euler = !leapfrog_has_prev_ || !(dt_prev > 0) ||
-                       steps_ % static_cast<std::uint64_t>(num_.verlet_euler_interval) == 0;
+    const bool euler = num_.leapfrog_euler(steps_, leapfrog_has_prev_, dt_prev, false);
     auto v = store_.view();
     const kernels::VerletStep<D> update{v, store_.vel0.data(), store_.rho0.data(), store_.rho_carry_prev.data(),
                                         store_.acc_diss.data(), store_.drho_diss.data(),

@@ -65,8 +65,8 @@ class GranularSolver {
                                   "dissipative rates by one step; the implicit solves run after a midpoint "
                                   "corrector); set rheology.viscous_scheme = explicit and fluid.viscous_scheme = "
                                   "explicit, or time.integrator = midpoint");
-    if (numerics.integrator == TimeIntegrator::verlet && numerics.verlet_euler_interval < 1)
-      throw std::invalid_argument("time.verlet_euler_interval must be >= 1");
+    if (numerics.integrator == TimeIntegrator::verlet && numerics.verlet_euler_interval < 0)
+      throw std::invalid_argument("time.verlet_euler_interval must be >= 0 (0: by scene)");
     if (kTwoPhase && (particles.vel_s.size() != particles.size() || particles.solid_volume.size() != particles.size()))
       throw std::invalid_argument("two-phase scene without solid velocity / solid volume on every particle");
     const real cell = real(2) * m_.h * real(1.0 + num_.cell_skin);
@@ -83,7 +83,9 @@ class GranularSolver {
                   num_.skin_margin_for(num_.integrator), num_.wall_rows_fluid_only);
     n_ = store_.size();
     const index_t walls = count_walls(p.type);
-    resolve_teams(num_, n_, walls, D);
+    // The 3D rule of auto_lanes was measured on single-phase SPHERIC only; granular scenes keep the 2D rule (2 lanes
+    // at 108 k was the 2D collapse's fastest, session 18) until a 3D granular sweep says otherwise.
+    resolve_teams(num_, n_, walls, 2);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
     // Derived fields; the fluid and relative-motion ones only in two-phase scenes.
@@ -136,9 +138,9 @@ class GranularSolver {
     choose_dt();
     stage(0.5, 0);
     evaluate();
-    // With the dt on the device (never with an implicit solve, which changes the state after the corrector), the
-    // end-of-step reduction runs in the corrector's kernel.
-    const bool reduced = dt_on_device_ && num_.fused_end_reduction && !implicit_solve_after_corrector();
+    // With the dt on the device and gpu.fused_end_reduction (never with an implicit solve, which changes the state
+    // after the corrector), the end-of-step reduction runs in the corrector's kernel.
+    const bool reduced = fused_end() && !implicit_solve_after_corrector();
     stage(1.0, 1, reduced);
     if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
     if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_), drag_beta_.allocated());
@@ -629,10 +631,12 @@ class GranularSolver {
   };
 
  private:
+  /// The end-of-step reduction runs in the update's kernel (Numerics::fused_end_reduction, with the dt on the device).
+  bool fused_end() const { return dt_on_device_ && num_.fused_end_reduction; }
   /// True when the step is the one-evaluation leapfrog (Numerics::integrator = verlet, two_phase_verlet.cuh).
   bool leapfrog() const { return num_.integrator == TimeIntegrator::verlet; }
   /// One leapfrog step: one rates evaluation, then one update (with the end-of-step reduction in its kernel when the
-  /// dt is on the device); a forward Euler step at every multiple of Numerics::verlet_euler_interval and where there
+  /// dt is on the device); a forward Euler step at every multiple of Numerics::euler_interval_for() and where there
   /// is no level n - 1 (a fresh scene, or a checkpoint of a midpoint run). Checkpoints keep level n - 1, so a
   /// resumed run is bit-identical to the uninterrupted one.
   void leapfrog_step() {
@@ -640,9 +644,8 @@ class GranularSolver {
     if (nb_.due()) rebuild_neighbours();
     evaluate();
     choose_dt();
-    const bool euler = !leapfrog_has_prev_ || !(dt_prev > 0) ||
-                       steps_ % static_cast<std::uint64_t>(num_.verlet_euler_interval) == 0;
-    const bool reduced = dt_on_device_ && num_.fused_end_reduction;  // (the leapfrog has no implicit solve)
+    const bool euler = num_.leapfrog_euler(steps_, leapfrog_has_prev_, dt_prev, true);
+    const bool reduced = fused_end();  // (the leapfrog has no implicit solve)
     const kernels::GranularLeapfrogView<D> l{store_.vel0.data(),          store_.vel_s0.data(),
                                              store_.rho0.data(),          store_.rho_carry_prev.data(),
                                              store_.solid_volume0.data(), store_.solid_carry_prev.data(),

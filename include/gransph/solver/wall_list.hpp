@@ -68,7 +68,7 @@ void parallel_for_list(const char* name, const index_t* list, index_t count, int
 /// mixture and fluid passes for n particles in `dim` dimensions. 2D: 4 at 27.8 k, 2 at 108 k were the fastest. 3D
 /// (~256 neighbours): 4 at 1.38 M since the lists and records (3.318 against 3.390 ms/step with 2 lanes, session 18;
 /// 2 had been fastest in session 5). 1 beyond the measured sizes.
-inline int auto_lanes(index_t n, int dim = 2) {
+inline int auto_lanes(index_t n, int dim) {
   if (n >= 2097152u) return 1;
   return dim == 3 || n < 65536u ? 4 : 2;
 }
@@ -78,7 +78,7 @@ inline bool auto_wall_list(index_t n, index_t walls) { return 4ull * walls <= n;
 /// Replaces the "auto" choices of the GPU teams (Numerics::lanes 0, Numerics::wall_list -1) by the measured
 /// defaults for n particles of which `walls` are walls.
 template <class Num>
-void resolve_teams(Num& num, index_t n, index_t walls, int dim = 2) {
+void resolve_teams(Num& num, index_t n, index_t walls, int dim) {
   if (num.lanes <= 0) num.lanes = auto_lanes(n, dim);
   if (num.wall_list < 0) num.wall_list = auto_wall_list(n, walls) ? 1 : 0;
 }
