@@ -18,7 +18,7 @@ for spec in "${cases[@]}"; do
     label="${b%%=*}"; rest="${b#*=}"; dir="${rest%%:*}"; extra="${rest#*:}"; [ "$extra" = "$rest" ] && extra=""
     xs=""; for kv in ${extra//,/ }; do xs="$xs -s $kv"; done
     # shellcheck disable=SC2086
-    env ${envs//,/ } timeout 150 "$dir/benchmarks/gransph_bench" -c "$c" $sets $xs --steps "${AB_STEPS:-300}" --warmup 20 --repeats 3 \
+    env ${envs//,/ } timeout 150 "$dir/benchmarks/gransph_bench" -c "$c" $sets $xs --steps "${AB_STEPS:-300}" --warmup 20 --repeats "${AB_REPEATS:-3}" \
       --label "$label" --json "$OUT/abbuilds.json" --csv "$OUT/abbuilds.csv" > "$OUT/ab-now.log" 2>&1
     rc=$?
     cat "$OUT/ab-now.log" >> "$OUT/abbuilds.log"

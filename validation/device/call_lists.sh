@@ -16,6 +16,8 @@
 #            reads ABX2_CASES and ABX2_BUILDS, and so on;
 #   lanes    the new binary's SPHERIC (verlet) with each of LANES_SETS (threads per particle and per wall);
 #   water    the flume's water at rest (scene.configuration water) with the 6 mm deposit's settings, WATER_SHARE s;
+#   ncu      Nsight Compute on NCU_CASES (ncu_kernels.sh);
+#   waters   variants of the still water side by side (water_variants.sh: VARIANTS, WATERS_SHARE s, WATERS_B);
 #   hold     call_hold_and_collapse.sh's hold part (HOLD_DIR, HOLD_STEPS, HOLD_SHARE; the binaries of HOLD_B, default B).
 #   B=devbin/cc16 OLD=devbin/cc15 PARTS="tests ab skin spheric" validation/device/call_lists.sh
 set -uo pipefail
@@ -109,12 +111,24 @@ for part in $PARTS; do
       log "water rc $?: $(grep -E '^(done|error|signal)' res/water.log | tr '\n' ' ' | cut -c1-300)"
       mkdir -p "$OUT/water" && cp "$wd"/*.csv "$wd"/run-config.toml "$OUT/water/" 2>/dev/null
       tar czf "$OUT/water/state.tar.gz" "$wd"/checkpoint.h5 "$wd"/run-config.toml "$wd"/frames* 2>/dev/null ;;
+    ncu)
+      # Nsight Compute on NCU_CASES (ncu_kernels.sh's form), with the binaries of B
+      OUT="$OUT/ncu" B="$B" validation/device/ncu_kernels.sh > res/ncu.log 2>&1
+      log "ncu rc $?"
+      cat "$OUT/ncu/summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
+    waters)
+      # several variants of the still water at once (water_variants.sh: VARIANTS, WATERS_SHARE s of wall each)
+      OUT="$OUT/waters" B="${WATERS_B:-$B}" SHARE="${WATERS_SHARE:-$(( BUDGET - $(now) - 40 ))}" \
+        VARIANTS="${VARIANTS:-sp-base sp-delta0.2 sp-av0.01 tp-base}" validation/device/water_variants.sh \
+        > res/waters.log 2>&1
+      log "waters rc $?"
+      cat "$OUT/waters/waters-summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
     hold)
       OUT="$OUT" B="${HOLD_B:-$B}" BUDGET=$(( BUDGET - $(now) )) PARTS=hold HOLD_DIR="${HOLD_DIR:-runs-hold/deposit-6mm-237}" \
         HOLD_STEPS="${HOLD_STEPS:-2000000}" HOLD_SHARE="${HOLD_SHARE:-470}" \
         validation/device/call_hold_and_collapse.sh > res/hold-call.log 2>&1
       log "hold rc $?" ;;
-    *) log "unknown part '$part' (tests, ab, ab2, abx, lanes, skin, spheric, water, hold)" ;;
+    *) log "unknown part '$part' (tests, ab, ab2, abx, lanes, skin, spheric, water, waters, ncu, hold)" ;;
   esac
 done
 log "done in $(now) s"
