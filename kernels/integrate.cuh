@@ -24,6 +24,22 @@ GRANSPH_HD inline T compensated_add(const T& x0, const T& inc, T& carry) {
   return x;
 }
 
+/// Where a leapfrog step of a Kahan-compensated scalar starts (verlet_integrate.cuh, two_phase_verlet.cuh): the
+/// value and carry of level n - 1, or of level n for a forward Euler step. Each parity chain keeps its own
+/// compensation, so the carry travels with the level. Moves level n (value_n, carry_n) into the n - 1 slot.
+template <class T>
+struct ChainStart {
+  T base;   ///< the value the step's increment is added to
+  T carry;  ///< its Kahan carry, for compensated_add
+};
+template <class T>
+GRANSPH_HD inline ChainStart<T> leapfrog_chain_start(bool euler, T value_n, T carry_n, T& value_prev, T& carry_prev) {
+  const ChainStart<T> s{euler ? value_n : value_prev, euler ? carry_n : carry_prev};
+  value_prev = value_n;
+  carry_prev = carry_n;
+  return s;
+}
+
 template <int D>
 struct Predictor {
   ParticleView<D> p;

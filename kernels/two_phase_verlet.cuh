@@ -69,14 +69,12 @@ struct GranularVerletStep {
     const real span = euler ? dt : dt_prev + dt;
     // rho~
     const real rho_n = p.rho[a];
-    const real carry_n = p.rho_carry[a];
-    real carry = euler ? carry_n : l.rho_carry_prev[a];
-    const real rho_base = euler ? rho_n : l.rho_prev[a];
+    const ChainStart<real> rho_chain =
+        leapfrog_chain_start(euler, rho_n, p.rho_carry[a], l.rho_prev[a], l.rho_carry_prev[a]);
+    real carry = rho_chain.carry;
     const real drho_dn = l.drho_diss[a];
     const real drho = p.drho[a] + (euler ? drho_dn : l.drho_diss_prev[a]);
-    const real rho_new = compensated_add(rho_base, span * drho, carry);
-    l.rho_prev[a] = rho_n;
-    l.rho_carry_prev[a] = carry_n;
+    const real rho_new = compensated_add(rho_chain.base, span * drho, carry);
     l.drho_diss_prev[a] = drho_dn;
     // the fluid (dry: the grains)
     const Vec<D, real> uf_n = p.vel[a];
@@ -100,17 +98,15 @@ struct GranularVerletStep {
       l.vel_s_prev[a] = us_n;
       p.vel_s[a] = us;
       // Phi: central in time, compensated on each parity chain; no floor at 0 (GranularStage says why)
-      const real Phi_n = p.solid_volume[a];
-      const real scarry_n = p.solid_carry[a];
-      real scarry = euler ? scarry_n : l.solid_carry_prev[a];
-      real Phi = compensated_add(euler ? Phi_n : l.solid_prev[a], span * g.dsolid[a], scarry);
+      const ChainStart<real> Phi_chain =
+          leapfrog_chain_start(euler, p.solid_volume[a], p.solid_carry[a], l.solid_prev[a], l.solid_carry_prev[a]);
+      real scarry = Phi_chain.carry;
+      real Phi = compensated_add(Phi_chain.base, span * g.dsolid[a], scarry);
       const real Phi_max = m.phi_max * p.mass[a] / rho_new;
       if (Phi > Phi_max) {
         Phi = Phi_max;
         scarry = 0;
       }
-      l.solid_prev[a] = Phi_n;
-      l.solid_carry_prev[a] = scarry_n;
       p.solid_volume[a] = Phi;
       p.solid_carry[a] = scarry;
       if (write_state) set_two_phase_state(p, g, m, a, rho_new, Phi, uf, us);

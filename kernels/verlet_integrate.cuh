@@ -55,12 +55,10 @@ struct VerletStep {
     if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
     const real dt = step.value();
     const real span = euler ? dt : dt_prev + dt;
-    const real rho_n = p.rho[a];
-    const real carry_n = p.rho_carry[a];
-    real carry = euler ? carry_n : rho_carry_prev[a];
-    const real rho_base = euler ? rho_n : rho_prev[a];
-    rho_prev[a] = rho_n;
-    rho_carry_prev[a] = carry_n;
+    const ChainStart<real> rho_chain =
+        leapfrog_chain_start(euler, p.rho[a], p.rho_carry[a], rho_prev[a], rho_carry_prev[a]);
+    const real rho_base = rho_chain.base;
+    real carry = rho_chain.carry;
     if (p.type[a] == static_cast<std::uint8_t>(ParticleType::wall)) {
       if (evolve_wall_density) {  // dynamic walls: continuity only, no dissipative part
         const real rho = compensated_add(rho_base, span * p.drho[a], carry);
