@@ -7,7 +7,8 @@
 #
 # A variant is NAME[:extra args, commas = spaces]. Names starting with sp- run the single-phase tank of session 17
 # (gransph_hydrostatic, the flume's size, depth and settings); tp- the two-phase solver's flume water
-# (gransph_column_collapse, scene.configuration water, validation/long_run/water-6mm.toml). The presets below add
+# (gransph_column_collapse, scene.configuration water, validation/long_run/water-6mm.toml); dep- the same settings with
+# the loose column (its deposit, held under that water). The presets below add
 # what their name says. Each is small (3 500 particles at 6 mm) and latency-bound, so they share the card; with
 # MPS=1 (default) an MPS daemon lets their kernels run side by side (checked first; without it they time-slice).
 set -uo pipefail
@@ -26,13 +27,15 @@ preset() {
     sp-av0.01) echo "--fluid.alpha_av 0.01" ;;
     sp-av0.05) echo "--fluid.alpha_av 0.05" ;;
     sp-3mm) echo "--scene.particles_deep 50" ;;
+    tp-3mm) echo "--scene.dp 0.003" ;;
+    dep-3mm) echo "--scene.configuration loose --scene.dp 0.003" ;;
     *) echo "" ;;
   esac
 }
 binary_and_args() {  # the binary and the base arguments of a variant
   case $1 in
     sp-*) echo "$B/problems/hydrostatic/gransph_hydrostatic $SP_ARGS" ;;
-    tp-*) echo "$B/problems/column_collapse/gransph_column_collapse --config validation/long_run/water-6mm.toml" ;;
+    tp-*|dep-*) echo "$B/problems/column_collapse/gransph_column_collapse --config validation/long_run/water-6mm.toml" ;;
   esac
 }
 mps=0
@@ -74,7 +77,7 @@ done
 # diagnostics, frame tables, configs, logs and each run's checkpoint and last frame (to go on in a later call)
 . validation/device/run_files.sh
 { find waters -maxdepth 1 -type f; for spec in $VARIANTS; do d="waters/${spec%%:*}"
-  ls "$d"/diagnostics.csv "$d"/frame_speeds.csv "$d"/run-config.toml "$d"/checkpoint.h5 "$d"/frames.xmf 2>/dev/null
+  ls "$d"/diagnostics.csv "$d"/frame_speeds.csv "$d"/probes.csv "$d"/collapse.csv "$d"/run-config.toml "$d"/checkpoint.h5 "$d"/frames.xmf 2>/dev/null
   find "$d" -maxdepth 1 -name 'frames_*.h5' | sort | tail -1; done; } > waters/files.txt
 tar czf "$OUT/waters.tar.gz" -T waters/files.txt
 cp waters/summary.txt "$OUT/waters-summary.txt"
