@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "column_collapse_scene.hpp"
@@ -178,6 +179,54 @@ TEST(ColumnCollapse, LeapfrogFollowsTheMidpointScheme) {
     EXPECT_LT(std::fabs(leap.solid_volume - leap.solid_volume0), tol * leap.solid_volume0)
         << which;
   }
+}
+
+// The rms of the successive differences of the loose column's excess pore pressure at A, sampled every 5 ms of
+// simulated time over [t_from, t_end] (the problem binary's probe interval): the leapfrog's parasitic mode shows as
+// sample-to-sample noise there long after the contraction peak (docs/numerics.md, "The two-phase leapfrog").
+double pore_pressure_noise(const Numerics& n, double t_from, double t_end, double& peak, int& samples) {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  auto built = build_column_collapse(c);
+  Solver s(built.scene.particles, built.scene.domain, built.scene.model, n);
+  const Vec<2, real> A{{real(0.025), real(0.5 * c.dp)}};
+  const double p_hydro = c.material.rho_f * c.g * (c.water_depth - A[1]);
+  double next = 0.005, prev = 0, sum2 = 0;
+  peak = -1e30;
+  samples = 0;
+  while (s.time() < t_end) {
+    s.step();
+    if (s.time() < next) continue;
+    next += 0.005;
+    const double pe = s.probe({A})[0][0] - p_hydro;
+    peak = std::max(peak, pe);
+    if (s.time() >= t_from) {
+      if (samples > 0) sum2 += (pe - prev) * (pe - prev);
+      ++samples;
+    }
+    prev = pe;
+  }
+  return samples > 1 ? std::sqrt(sum2 / (samples - 1)) : 0.0;
+}
+
+// The two-phase leapfrog's pore pressure in the running-out flow is no noisier than the midpoint scheme's, within
+// 1.5x: with an Euler step every 4th step (the granular default), 6 mm, 1.0-2.5 s, the rms of its successive
+// differences was 50.2 Pa, against 45.0 for the midpoint scheme and 126.2 with an Euler step every 40th (the
+// single-phase default, which left the 2 mm pore pressure ~3x noisier than the midpoint's on the GPU, session 18).
+// The midpoint figure is not rerun here (it costs twice the leapfrog's 40 s); the bound is 1.5x its 45 Pa.
+TEST(ColumnCollapse, LeapfrogPorePressureIsNotNoisierThanTheMidpointScheme) {
+  Numerics lf;
+  lf.integrator = TimeIntegrator::verlet;
+  ASSERT_EQ(lf.euler_interval_for(true), 4);
+  double peak = 0;
+  int samples = 0;
+  const double noise = pore_pressure_noise(lf, 1.0, 2.5, peak, samples);
+  std::printf("leapfrog, loose, 6 mm: rms of the 5 ms differences of p_e at A over 1.0-2.5 s %.1f Pa (%d samples), "
+              "peak p_e %.1f Pa (midpoint at this commit: 45.0 Pa, peak 296.7 Pa)\n", noise, samples, peak);
+  EXPECT_GE(samples, 290);
+  EXPECT_GT(peak, 150.0);  // the contraction's peak is there: the probe reads the pore pressure
+  EXPECT_GT(noise, 5.0);   // and it varies (a probe stuck at one value would pass the bound below)
+  EXPECT_LT(noise, 1.5 * 45.0);
 }
 
 // The packed neighbour records (numerics.pair_records, kernels/pair_state.cuh) hold copies of the fields the strain
