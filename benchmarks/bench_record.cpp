@@ -29,6 +29,8 @@ nlohmann::json to_json(const Record& r) {
   j["ms_per_step_median"] = r.ms_median;
   j["ms_per_step_min"] = r.ms_min;
   j["ms_per_step_max"] = r.ms_max;
+  j["ms_per_step_repeats"] = r.ms_repeats;
+  j["rebuilds_per_step_repeats"] = r.rebuilds_per_step_repeats;
   j["particle_steps_per_s"] = r.particle_steps_per_s;
   j["pair_interactions_per_s"] = r.pair_interactions_per_s;
   j["dt"] = r.dt;
@@ -97,6 +99,15 @@ std::string summary(const Record& r) {
                 r.mean_neighbours, r.ms_median, r.ms_min, r.ms_max, r.repeats, r.steps, r.particle_steps_per_s,
                 r.pair_interactions_per_s, r.dt, r.simulated_s_per_wall_s, r.rebuilds_per_step);
   s << buf << "\n";
+  if (r.ms_repeats.size() > 1) {  // in the order run: the repeats continue one run
+    s << "  repeats in order [ms/step (rebuilds/step)]:";
+    for (std::size_t i = 0; i < r.ms_repeats.size(); ++i) {
+      std::snprintf(buf, sizeof buf, " %.4f (%.3f)", r.ms_repeats[i],
+                    i < r.rebuilds_per_step_repeats.size() ? r.rebuilds_per_step_repeats[i] : 0.0);
+      s << buf;
+    }
+    s << "\n";
+  }
   if (r.device_bytes_per_particle > 0) s << "  device memory: " << r.device_bytes_per_particle << " bytes/particle\n";
   if (!r.stages.empty()) {
     s << "  profiled breakdown (" << r.profiled_ms_per_step << " ms/step with a synchronisation per kernel):\n";

@@ -22,6 +22,9 @@ struct Record {
   double mean_neighbours = 0;       ///< neighbours within the support per moving particle (self excluded)
   long long steps = 0, warmup = 0, repeats = 0;
   double ms_median = 0, ms_min = 0, ms_max = 0;  ///< wall time per step over the repeats
+  /// Per repeat, in the order run: the repeats continue one run, so a trend across them is the flow's (a later part
+  /// of a dam break rebuilds its lists more often), not noise.
+  std::vector<double> ms_repeats, rebuilds_per_step_repeats;
   double particle_steps_per_s = 0;
   double pair_interactions_per_s = 0;  ///< particles x mean neighbours / time per step
   double dt = 0;                       ///< last time step [s]

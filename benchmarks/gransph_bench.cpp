@@ -183,12 +183,15 @@ bench::Record run_case(const P& problem, ParamSet& params, const bench::Options&
   const double t0 = s.time();
   double wall = 0;
   for (long long rep = 0; rep < o.repeats; ++rep) {
+    const std::uint64_t builds_rep = s.neighbour_builds();
     timer.start();
     for (long long k = 0; k < o.steps; ++k) one_step();
     const double sec = timer.stop();
     wall += sec;
     ms.push_back(1e3 * sec / double(o.steps));
+    r.rebuilds_per_step_repeats.push_back(double(s.neighbour_builds() - builds_rep) / double(o.steps));
   }
+  r.ms_repeats = ms;
   std::sort(ms.begin(), ms.end());
   r.ms_median = ms[ms.size() / 2];
   r.ms_min = ms.front();

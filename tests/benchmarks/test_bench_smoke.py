@@ -36,6 +36,13 @@ def main() -> int:
                     failures.append(f"{case}: {key} = {rec[key]} is not positive")
             if not rec["ms_per_step_min"] <= rec["ms_per_step_median"] <= rec["ms_per_step_max"]:
                 failures.append(f"{case}: min/median/max out of order")
+            reps, builds = rec["ms_per_step_repeats"], rec["rebuilds_per_step_repeats"]
+            if len(reps) != 2 or len(builds) != 2:
+                failures.append(f"{case}: per-repeat lists {reps}, {builds}: expected one entry per repeat")
+            elif sorted(reps)[1] != rec["ms_per_step_median"] or min(reps) != rec["ms_per_step_min"]:
+                failures.append(f"{case}: per-repeat times {reps} do not give the median and minimum")
+            elif abs(sum(builds) / 2 - rec["rebuilds_per_step"]) > 1e-12:
+                failures.append(f"{case}: per-repeat rebuilds {builds} do not average to {rec['rebuilds_per_step']}")
             names = {s["name"] for s in rec["stages"]}
             for stage in ("stage:rates", "stage:dt", "stage:watchdog"):
                 if stage not in names:
