@@ -23,6 +23,13 @@ struct CollapseRun {
   std::uint64_t steps = 0;
 };
 
+/// The excess pore pressure at Point A (x = 2.5 cm, in the first particle row): the probed p_f less the hydrostatic
+/// pressure there.
+double excess_pore_pressure_at_A(Solver& s, const ColumnCollapseConfig& c) {
+  const Vec<2, real> A{{real(0.025), real(0.5 * c.dp)}};
+  return s.probe({A})[0][0] - c.material.rho_f * c.g * (c.water_depth - A[1]);
+}
+
 CollapseRun run_case(const std::string& which, double c1K, double t_end, double gate_time = 0,
                      Numerics n = Numerics{}, bool dilatancy_in_dt = false) {
   auto c = ColumnCollapseConfig::paper(which);
@@ -32,8 +39,6 @@ CollapseRun run_case(const std::string& which, double c1K, double t_end, double 
   c.gate_open_time = gate_time;
   auto built = build_column_collapse(c);
   Solver s(built.scene.particles, built.scene.domain, built.scene.model, n);
-  const Vec<2, real> A{{real(0.025), real(0.5 * c.dp)}};
-  const double p_hydro = c.material.rho_f * c.g * (c.water_depth - A[1]);
   CollapseRun r;
   s.refresh();
   r.front0 = collapse_front(s.snapshot(), s.solid_fraction(), 0.3);
@@ -49,7 +54,7 @@ CollapseRun run_case(const std::string& which, double c1K, double t_end, double 
     s.step();
     if (!gate_open) r.max_speed_before_gate = std::max(r.max_speed_before_gate, s.diagnostics().max_speed_solid);
     if (++k % 20 == 0 && gate_open) {
-      const double pe = s.probe({A})[0][0] - p_hydro;
+      const double pe = excess_pore_pressure_at_A(s, c);
       r.p_max = std::max(r.p_max, pe);
       r.p_min = std::min(r.p_min, pe);
     }
@@ -189,8 +194,6 @@ double pore_pressure_noise(const Numerics& n, double t_from, double t_end, doubl
   c.dp = 6e-3;
   auto built = build_column_collapse(c);
   Solver s(built.scene.particles, built.scene.domain, built.scene.model, n);
-  const Vec<2, real> A{{real(0.025), real(0.5 * c.dp)}};
-  const double p_hydro = c.material.rho_f * c.g * (c.water_depth - A[1]);
   double next = 0.005, prev = 0, sum2 = 0;
   peak = -1e30;
   samples = 0;
@@ -198,7 +201,7 @@ double pore_pressure_noise(const Numerics& n, double t_from, double t_end, doubl
     s.step();
     if (s.time() < next) continue;
     next += 0.005;
-    const double pe = s.probe({A})[0][0] - p_hydro;
+    const double pe = excess_pore_pressure_at_A(s, c);
     peak = std::max(peak, pe);
     if (s.time() >= t_from) {
       if (samples > 0) sum2 += (pe - prev) * (pe - prev);

@@ -75,7 +75,6 @@ for spec in $VARIANTS; do
   tail -n 1 "$d/diagnostics.csv" 2>/dev/null | tee -a waters/summary.txt
 done
 # diagnostics, frame tables, configs, logs and each run's checkpoint and last frame (to go on in a later call)
-. validation/device/run_files.sh
 { find waters -maxdepth 1 -type f; for spec in $VARIANTS; do d="waters/${spec%%:*}"
   ls "$d"/diagnostics.csv "$d"/frame_speeds.csv "$d"/probes.csv "$d"/collapse.csv "$d"/run-config.toml "$d"/checkpoint.h5 "$d"/frames.xmf 2>/dev/null
   find "$d" -maxdepth 1 -name 'frames_*.h5' | sort | tail -1; done; } > waters/files.txt

@@ -83,8 +83,8 @@ class GranularSolver {
                   num_.skin_margin_for(num_.integrator), num_.wall_rows_fluid_only);
     n_ = store_.size();
     const index_t walls = count_walls(p.type);
-    // The 3D rule of auto_lanes was measured on single-phase SPHERIC only; granular scenes keep the 2D rule (2 lanes
-    // at 108 k was the 2D collapse's fastest, session 18) until a 3D granular sweep says otherwise.
+    // Granular scenes keep the 2D rule of auto_lanes in 3D too: its 3D rule (4 lanes) was measured on single-phase
+    // SPHERIC, and in the 3D two-phase slab (278 400 particles) 2 lanes were the fastest, 4 lost 10-11 % (session 19).
     resolve_teams(num_, n_, walls, 2);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
