@@ -167,10 +167,10 @@ GRANSPH_INLINE T prune_guard(T cell, T x, T origin) {
 /// window (the list build: support = 2 cells) this visits ~84 of the 125 cells on average (2D: ~21.6 of 25). Along x
 /// the edge cells of a closed axis, which also hold the particles clamped into them from outside the grid, reach
 /// outwards.
-template <int R, int D, class T, class Fn, class First, class Stride>
-GRANSPH_INLINE void for_each_neighbour_rows(const CellGrid<D, T>& g, const index_t* cell_start,
-                                            const index_t* cell_end, const Vec<D, T>* pos, const Vec<D, T>& xa,
-                                            const int* ca, T support2, Fn& fn, First first, Stride stride) {
+/// for_each_row_range calls visit(s, e) with each run's particle range; for_each_neighbour_rows visits the particles.
+template <int R, int D, class T, class Visit>
+GRANSPH_INLINE void for_each_row_range(const CellGrid<D, T>& g, const index_t* cell_start, const index_t* cell_end,
+                                       const Vec<D, T>& xa, const int* ca, T support2, Visit&& visit) {
   constexpr int W = 2 * R + 1;
   constexpr int nrows = (D == 2) ? W : W * W;
   const int n0 = g.n[0];
@@ -260,16 +260,43 @@ GRANSPH_INLINE void for_each_neighbour_rows(const CellGrid<D, T>& g, const index
     for (int run = 0; run < nruns; ++run) {
       c[0] = run0[run];
       const index_t c0 = g.linear(c);
-      index_t s = kEmptyCell, e = 0;
-      for (int x = 0; x <= run1[run] - run0[run]; ++x) {
-        const index_t st = cell_start[c0 + static_cast<index_t>(x)];
-        if (st == kEmptyCell) continue;
-        if (s == kEmptyCell) s = st;
-        e = cell_end[c0 + static_cast<index_t>(x)];
+      // The range runs from the start of the run's first non-empty cell to the end of its last one: scanned from
+      // each end (an empty cell's start and end are both kEmptyCell), two table loads where the cells are full.
+      int x0 = 0, x1 = run1[run] - run0[run];
+      index_t s = kEmptyCell;
+      for (; x0 <= x1; ++x0) {
+        s = cell_start[c0 + static_cast<index_t>(x0)];
+        if (s != kEmptyCell) break;
       }
       if (s == kEmptyCell) continue;
-      visit_range(g, pos, xa, support2, fn, s, e, first, stride);
+      index_t e = cell_end[c0 + static_cast<index_t>(x1)];
+      while (e == kEmptyCell) e = cell_end[c0 + static_cast<index_t>(--x1)];  // stops at x0's cell at the latest
+      visit(s, e);
     }
+  }
+}
+template <int R, int D, class T, class Fn, class First, class Stride>
+GRANSPH_INLINE void for_each_neighbour_rows(const CellGrid<D, T>& g, const index_t* cell_start,
+                                            const index_t* cell_end, const Vec<D, T>* pos, const Vec<D, T>& xa,
+                                            const int* ca, T support2, Fn& fn, First first, Stride stride) {
+  for_each_row_range<R>(g, cell_start, cell_end, xa, ca, support2,
+                        [&](index_t s, index_t e) { visit_range(g, pos, xa, support2, fn, s, e, first, stride); });
+}
+
+/// Calls visit(s, e) with the sorted particle ranges that for_each_neighbour_dispatch's loop visits, in its order:
+/// the pruned rows (row_ranges) or the cells around xa.
+template <int D, class T, class Visit>
+GRANSPH_INLINE void for_each_candidate_range(const CellGrid<D, T>& g, const index_t* cell_start,
+                                             const index_t* cell_end, const Vec<D, T>& xa, T support2,
+                                             Visit&& visit) {
+  int ca[D];
+  for (int a = 0; a < D; ++a) ca[a] = g.coord(xa[a], a);
+  if (g.row_ranges) {
+    if (g.reach == 2) for_each_row_range<2>(g, cell_start, cell_end, xa, ca, support2, visit);
+    else for_each_row_range<1>(g, cell_start, cell_end, xa, ca, support2, visit);
+  } else {
+    if (g.reach == 2) for_each_cell_around<2>(g, cell_start, cell_end, ca, visit);
+    else for_each_cell_around<1>(g, cell_start, cell_end, ca, visit);
   }
 }
 

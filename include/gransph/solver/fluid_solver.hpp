@@ -60,6 +60,9 @@ struct Numerics {
   bool wall_no_tension = true;      ///< Adami walls: extrapolated fluid pressure floored at p_background
   int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n, dim)
   int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
+  /// GPU threads per row in the Verlet lists' build (NeighbourList::build: 1 one thread with whole-chunk stores,
+  /// more a team with ordered stores; the same rows); 0: the neighbour loops' team (lanes)
+  int list_lanes = 1;
   int wall_list = -1;  ///< 1: wall passes over the wall list; 0: over all particles (the reference); -1: auto
   /// The pressure pass (single-phase) or the state pass (two-phase) packs what the neighbour loops read of a
   /// neighbour into one record per particle (kernels/pair_state.cuh; same results; in float 48 B more per particle,
@@ -95,6 +98,14 @@ struct Numerics {
   /// level n - 1 or no previous dt (a fresh scene, a checkpoint of a midpoint run).
   bool leapfrog_euler(std::uint64_t step, bool has_prev, double dt_prev, bool granular) const {
     return !has_prev || !(dt_prev > 0) || step % static_cast<std::uint64_t>(euler_interval_for(granular)) == 0;
+  }
+
+  /// Whether the end-of-step reduction runs in the update's kernel: fused_end_reduction, with the dt on the device.
+  bool fused_end(bool dt_on_device) const { return dt_on_device && fused_end_reduction; }
+  /// Throws std::invalid_argument for settings no solver accepts (those the parameter ranges cannot express).
+  void validate() const {
+    if (integrator == TimeIntegrator::verlet && verlet_euler_interval < 0)
+      throw std::invalid_argument("time.verlet_euler_interval must be >= 0 (0: by scene)");
   }
 
   /// The time-step rule as plain numbers (for the device).
@@ -207,6 +218,7 @@ class FluidSolver {
               const Numerics& numerics)
       : domain_(domain), model_(model), num_(numerics) {
     if (particles.size() == 0) throw std::invalid_argument("the scene has no particles");
+    numerics.validate();
     if (particles.size() >= (1u << 29)) throw std::invalid_argument("more than 2^29 particles");
     model_.eta2 = real(0.01) * model_.h * model_.h;
     const real cell = real(2) * model_.h * real(1.0 + num_.cell_skin);
@@ -219,14 +231,11 @@ class FluidSolver {
     n_ = store_.size();
     const index_t walls = count_walls(particles.type);
     resolve_teams(num_, n_, walls, D);
+    nb_.set_list_lanes(num_.list_lanes);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
     if (num_.pair_records) pair_.resize(n_);  // written by every pressure update before a neighbour loop reads it
-    if (leapfrog()) {
-      if (num_.verlet_euler_interval < 0)
-        throw std::invalid_argument("time.verlet_euler_interval must be >= 0 (0: by scene)");
-      leapfrog_has_prev_ = store_.enable_leapfrog(particles);
-    }
+    if (leapfrog()) leapfrog_has_prev_ = store_.enable_leapfrog(particles);
   }
 
   /// True when the neighbour loops read the packed records (numerics.pair_records).
@@ -533,7 +542,8 @@ class FluidSolver {
                                         records_in_update_ ? pair_.data() : nullptr, model_.eos};
     {
       profile::Scope prof("stage:integrate");
-      if (fused_end()) {  // the end-of-step reduction in the update's kernel: it reads only the particle updated
+      // The end-of-step reduction in the update's kernel, when fused: it reads only the particle updated.
+      if (num_.fused_end(dt_on_device_)) {
         update_and_reduce_into("verlet", n_, update, EndOfStep{v, domain_, nb_.reference_data()},
                                Maxima<4>::filled(0), MaxOf<4>(), record_.end());
       } else {
@@ -542,7 +552,7 @@ class FluidSolver {
     }
     leapfrog_has_prev_ = true;
     records_current_ = update.pair != nullptr;
-    end_of_step(fused_end());
+    end_of_step(num_.fused_end(dt_on_device_));
   }
   /// The dt of this step: on the host (fixed dt between check steps, or Numerics::dt_on_device off), or left on the
   /// device in the step record (the stages read it there; end_of_step() reads it back).
@@ -576,8 +586,6 @@ class FluidSolver {
     return transform_reduce_index(n_, EndOfStep{store_.view(), domain_, nb_.reference_data()},
                                   Maxima<4>::filled(0), MaxOf<4>());
   }
-  /// The end-of-step reduction runs in the update's kernel (Numerics::fused_end_reduction, with the dt on the device).
-  bool fused_end() const { return dt_on_device_ && num_.fused_end_reduction; }
   /// A stage's dt: `fraction` of the step's dt, from the host or the step record.
   StageDt stage_dt(double fraction) { return record_.stage_dt(fraction, dt_on_device_, dt_); }
   /// The watchdog and the neighbour skin check, in one reduction; with the dt chosen on the device, its read-back

@@ -65,8 +65,7 @@ class GranularSolver {
                                   "dissipative rates by one step; the implicit solves run after a midpoint "
                                   "corrector); set rheology.viscous_scheme = explicit and fluid.viscous_scheme = "
                                   "explicit, or time.integrator = midpoint");
-    if (numerics.integrator == TimeIntegrator::verlet && numerics.verlet_euler_interval < 0)
-      throw std::invalid_argument("time.verlet_euler_interval must be >= 0 (0: by scene)");
+    numerics.validate();
     if (kTwoPhase && (particles.vel_s.size() != particles.size() || particles.solid_volume.size() != particles.size()))
       throw std::invalid_argument("two-phase scene without solid velocity / solid volume on every particle");
     const real cell = real(2) * m_.h * real(1.0 + num_.cell_skin);
@@ -86,6 +85,7 @@ class GranularSolver {
     // Granular scenes keep the 2D rule of auto_lanes in 3D too: its 3D rule (4 lanes) was measured on single-phase
     // SPHERIC, and in the 3D two-phase slab (278 400 particles) 2 lanes were the fastest, 4 lost 10-11 % (session 19).
     resolve_teams(num_, n_, walls, 2);
+    nb_.set_list_lanes(num_.list_lanes);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
     // Derived fields; the fluid and relative-motion ones only in two-phase scenes.
@@ -140,7 +140,7 @@ class GranularSolver {
     evaluate();
     // With the dt on the device and gpu.fused_end_reduction (never with an implicit solve, which changes the state
     // after the corrector), the end-of-step reduction runs in the corrector's kernel.
-    const bool reduced = fused_end() && !implicit_solve_after_corrector();
+    const bool reduced = num_.fused_end(dt_on_device_) && !implicit_solve_after_corrector();
     stage(1.0, 1, reduced);
     if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
     if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_), drag_beta_.allocated());
@@ -631,8 +631,6 @@ class GranularSolver {
   };
 
  private:
-  /// The end-of-step reduction runs in the update's kernel (Numerics::fused_end_reduction, with the dt on the device).
-  bool fused_end() const { return dt_on_device_ && num_.fused_end_reduction; }
   /// True when the step is the one-evaluation leapfrog (Numerics::integrator = verlet, two_phase_verlet.cuh).
   bool leapfrog() const { return num_.integrator == TimeIntegrator::verlet; }
   /// One leapfrog step: one rates evaluation, then one update (with the end-of-step reduction in its kernel when the
@@ -645,7 +643,7 @@ class GranularSolver {
     evaluate();
     choose_dt();
     const bool euler = num_.leapfrog_euler(steps_, leapfrog_has_prev_, dt_prev, true);
-    const bool reduced = fused_end();  // (the leapfrog has no implicit solve)
+    const bool reduced = num_.fused_end(dt_on_device_);  // (the leapfrog has no implicit solve)
     const kernels::GranularLeapfrogView<D> l{store_.vel0.data(),          store_.vel_s0.data(),
                                              store_.rho0.data(),          store_.rho_carry_prev.data(),
                                              store_.solid_volume0.data(), store_.solid_carry_prev.data(),
