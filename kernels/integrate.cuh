@@ -26,18 +26,19 @@ GRANSPH_HD inline T compensated_add(const T& x0, const T& inc, T& carry) {
 
 /// Where a leapfrog step of a Kahan-compensated scalar starts (verlet_integrate.cuh, two_phase_verlet.cuh): the
 /// value and carry of level n - 1, or of level n for a forward Euler step. Each parity chain keeps its own
-/// compensation, so the carry travels with the level. Moves level n (value_n, carry_n) into the n - 1 slot.
+/// compensation, so the carry travels with the level. The caller then moves level n into the n - 1 slot, after its
+/// last load: a store ahead of a load keeps the compiler from hoisting that load above it (the pointers may alias as
+/// far as it knows), and a store of a loaded value waits for that load, so an early store costs the update, which is
+/// latency-bound, one more memory latency (session 20: +15 us, +50 %, at 108 k particles when this helper stored).
 template <class T>
 struct ChainStart {
   T base;   ///< the value the step's increment is added to
   T carry;  ///< its Kahan carry, for compensated_add
 };
 template <class T>
-GRANSPH_HD inline ChainStart<T> leapfrog_chain_start(bool euler, T value_n, T carry_n, T& value_prev, T& carry_prev) {
-  const ChainStart<T> s{euler ? value_n : value_prev, euler ? carry_n : carry_prev};
-  value_prev = value_n;
-  carry_prev = carry_n;
-  return s;
+GRANSPH_HD inline ChainStart<T> leapfrog_chain_start(bool euler, T value_n, T carry_n, const T& value_prev,
+                                                     const T& carry_prev) {
+  return ChainStart<T>{euler ? value_n : value_prev, euler ? carry_n : carry_prev};
 }
 
 template <int D>

@@ -67,27 +67,28 @@ struct GranularVerletStep {
       return;
     }
     const real span = euler ? dt : dt_prev + dt;
+    // Every load first, every store after them (leapfrog_chain_start says why).
     // rho~
     const real rho_n = p.rho[a];
+    const real rho_carry_n = p.rho_carry[a];
     const ChainStart<real> rho_chain =
-        leapfrog_chain_start(euler, rho_n, p.rho_carry[a], l.rho_prev[a], l.rho_carry_prev[a]);
+        leapfrog_chain_start(euler, rho_n, rho_carry_n, l.rho_prev[a], l.rho_carry_prev[a]);
     real carry = rho_chain.carry;
     const real drho_dn = l.drho_diss[a];
     const real drho = p.drho[a] + (euler ? drho_dn : l.drho_diss_prev[a]);
     const real rho_new = compensated_add(rho_chain.base, span * drho, carry);
-    l.drho_diss_prev[a] = drho_dn;
     // the fluid (dry: the grains)
     const Vec<D, real> uf_n = p.vel[a];
     const Vec<D, real> uf_base = euler ? uf_n : l.vel_prev[a];
     const Vec<D, real> df_n = l.acc_diss[a];
     Vec<D, real> uf = uf_base + (p.acc[a] + (euler ? df_n : l.acc_diss_prev[a])) * span;
-    l.acc_diss_prev[a] = df_n;
+    Vec<D, real> us_n{}, ds_n{}, us{};
+    real Phi_n = 0, scarry_n = 0, Phi = 0, scarry = 0;
     if constexpr (TwoPhase) {
-      const Vec<D, real> us_n = p.vel_s[a];
+      us_n = p.vel_s[a];
       const Vec<D, real> us_base = euler ? us_n : l.vel_s_prev[a];
-      const Vec<D, real> ds_n = l.acc_s_diss[a];
-      Vec<D, real> us = us_base + (g.acc_s[a] + (euler ? ds_n : l.acc_s_diss_prev[a])) * span;
-      l.acc_s_diss_prev[a] = ds_n;
+      ds_n = l.acc_s_diss[a];
+      us = us_base + (g.acc_s[a] + (euler ? ds_n : l.acc_s_diss_prev[a])) * span;
       const real phi = g.phi_s[a];
       if (phi > m.phi_tiny) {
         const real beta = closures::gidaspow_beta(phi, norm(us_n - uf_n), g.rho_f[a], m.nu_f, m.d_s);
@@ -95,25 +96,41 @@ struct GranularVerletStep {
       } else {
         us = uf;
       }
-      l.vel_s_prev[a] = us_n;
-      p.vel_s[a] = us;
       // Phi: central in time, compensated on each parity chain; no floor at 0 (GranularStage says why)
+      Phi_n = p.solid_volume[a];
+      scarry_n = p.solid_carry[a];
       const ChainStart<real> Phi_chain =
-          leapfrog_chain_start(euler, p.solid_volume[a], p.solid_carry[a], l.solid_prev[a], l.solid_carry_prev[a]);
-      real scarry = Phi_chain.carry;
-      real Phi = compensated_add(Phi_chain.base, span * g.dsolid[a], scarry);
+          leapfrog_chain_start(euler, Phi_n, scarry_n, l.solid_prev[a], l.solid_carry_prev[a]);
+      scarry = Phi_chain.carry;
+      Phi = compensated_add(Phi_chain.base, span * g.dsolid[a], scarry);
       const real Phi_max = m.phi_max * p.mass[a] / rho_new;
       if (Phi > Phi_max) {
         Phi = Phi_max;
         scarry = 0;
       }
+    }
+    const Vec<D, real> x_n = p.pos[a];
+    Vec<D, real> pos_carry = p.pos_carry[a];
+    const Vec<D, real> x =
+        grid.wrap(compensated_add(x_n, uf_n * dt + (uf - uf_base) * (real(0.5) * dt * dt / span), pos_carry));
+    // the stores: level n into the n - 1 slots, level n + 1 into the state
+    l.rho_prev[a] = rho_n;
+    l.rho_carry_prev[a] = rho_carry_n;
+    l.drho_diss_prev[a] = drho_dn;
+    l.acc_diss_prev[a] = df_n;
+    l.vel_prev[a] = uf_n;
+    if constexpr (TwoPhase) {
+      l.acc_s_diss_prev[a] = ds_n;
+      l.vel_s_prev[a] = us_n;
+      l.solid_prev[a] = Phi_n;
+      l.solid_carry_prev[a] = scarry_n;
+      p.vel_s[a] = us;
       p.solid_volume[a] = Phi;
       p.solid_carry[a] = scarry;
       if (write_state) set_two_phase_state(p, g, m, a, rho_new, Phi, uf, us);
     }
-    p.pos[a] = grid.wrap(
-        compensated_add(p.pos[a], uf_n * dt + (uf - uf_base) * (real(0.5) * dt * dt / span), p.pos_carry[a]));
-    l.vel_prev[a] = uf_n;
+    p.pos[a] = x;
+    p.pos_carry[a] = pos_carry;
     p.vel[a] = uf;
     p.rho[a] = rho_new;
     p.rho_carry[a] = carry;

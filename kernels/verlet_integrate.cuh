@@ -55,8 +55,9 @@ struct VerletStep {
     if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
     const real dt = step.value();
     const real span = euler ? dt : dt_prev + dt;
-    const ChainStart<real> rho_chain =
-        leapfrog_chain_start(euler, p.rho[a], p.rho_carry[a], rho_prev[a], rho_carry_prev[a]);
+    const real rho_n = p.rho[a];
+    const real carry_n = p.rho_carry[a];
+    const ChainStart<real> rho_chain = leapfrog_chain_start(euler, rho_n, carry_n, rho_prev[a], rho_carry_prev[a]);
     const real rho_base = rho_chain.base;
     real carry = rho_chain.carry;
     if (p.type[a] == static_cast<std::uint8_t>(ParticleType::wall)) {
@@ -66,6 +67,8 @@ struct VerletStep {
         p.rho_carry[a] = carry;
         if (pair) set_eos_state(p, pair, eos, a, p.pos[a], -p.mass[a], rho, p.vel[a]);
       }
+      rho_prev[a] = rho_n;
+      rho_carry_prev[a] = carry_n;
       return;
     }
     const Vec<D, real> dn = acc_diss[a];
@@ -82,6 +85,8 @@ struct VerletStep {
     p.rho[a] = rho;
     p.rho_carry[a] = carry;
     vel_prev[a] = u_n;
+    rho_prev[a] = rho_n;
+    rho_carry_prev[a] = carry_n;
     acc_diss_prev[a] = dn;
     drho_diss_prev[a] = drho_dn;
     if (pair) set_eos_state(p, pair, eos, a, x, p.mass[a], rho, u);

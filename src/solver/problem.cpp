@@ -69,11 +69,6 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
   p.add_int("gpu.wall_lanes", 8, "-",
             "GPU threads per wall particle in the wall passes over the wall list (1, 2, 4 ... 32; ignored on the CPU)",
             1, 32);
-  p.add_int("gpu.list_lanes", 1, "-",
-            "GPU threads per particle in the build of the neighbour lists (1: one thread per row, whole 32 B stores; "
-            "2 ... 32: a team splits each row's candidates and stores them in order; 0 = gpu.lanes; the same rows "
-            "either way; ignored on the CPU; see docs/performance.md)",
-            0, 32);
   p.add_string("gpu.wall_list", "auto",
                "run the wall passes over a list of the wall particles: on, off (over all particles, the reference) or "
                "auto (on when walls are at most a quarter of the particles)",
@@ -129,7 +124,6 @@ Numerics numerics_from(const ParamSet& p) {
   n.verlet_euler_interval = static_cast<int>(p.integer("time.verlet_euler_interval"));
   n.lanes = static_cast<int>(p.integer("gpu.lanes"));
   n.wall_lanes = static_cast<int>(p.integer("gpu.wall_lanes"));
-  n.list_lanes = static_cast<int>(p.integer("gpu.list_lanes"));
   const std::string wl = p.string("gpu.wall_list");
   n.wall_list = wl == "auto" ? -1 : (wl == "on" ? 1 : 0);
   n.pair_records = p.boolean("gpu.pair_records");
@@ -144,7 +138,6 @@ Numerics numerics_from(const ParamSet& p) {
   };
   check_lanes("gpu.lanes", n.lanes, true);
   check_lanes("gpu.wall_lanes", n.wall_lanes, false);
-  check_lanes("gpu.list_lanes", n.list_lanes, true);
   return n;
 }
 

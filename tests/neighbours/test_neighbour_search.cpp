@@ -226,9 +226,8 @@ void check_against_brute_force(Case<D> c, double skin = 0, unsigned seed = 0, bo
 /// cluster towards one corner so that the rows run from a few entries to ~100 and every remainder occurs.
 /// With `wall_rows` (NeighbourList::build's wall_types), every third particle is a wall (type 1), and a wall's row
 /// must hold the fluid (type 0) candidates of its cell walk only, in the walk's order; the fluid rows keep all.
-/// `lanes` > 1 builds the rows with the team form (FillNeighbourListTeam; one lane on the CPU backend).
 template <int D>
-void check_list_rows(unsigned seed, bool wall_rows = false, int reach = 1, bool row_ranges = false, int lanes = 1) {
+void check_list_rows(unsigned seed, bool wall_rows = false, int reach = 1, bool row_ranges = false) {
   Case<D> c;
   c.periodic = 0;
   c.reach = 1;
@@ -258,8 +257,7 @@ void check_list_rows(unsigned seed, bool wall_rows = false, int reach = 1, bool 
   gather(ns.permutation(), set.pos.data(), spos.data(), n);
   gather(ns.permutation(), set.type.data(), stype.data(), n);
   NeighbourList<D> nl;
-  nl.build(grid, ns.cell_start(), ns.cell_end(), spos.data(), n, c.support, wall_rows ? stype.data() : nullptr,
-           lanes);
+  nl.build(grid, ns.cell_start(), ns.cell_end(), spos.data(), n, c.support, wall_rows ? stype.data() : nullptr);
   EXPECT_EQ(nl.capacity() % detail::kListChunk, 0u) << "rows must be whole chunks";
   EXPECT_GE(nl.capacity(), nl.longest());
 
@@ -405,13 +403,6 @@ TEST(NeighbourSearch, WallRowsHoldTheirFluidNeighboursOnly2D) { check_list_rows<
 TEST(NeighbourSearch, WallRowsHoldTheirFluidNeighboursOnly3D) { check_list_rows<3>(54, true); }
 TEST(NeighbourSearch, WallRowsHoldTheirFluidNeighboursOnly3DHalfCellsRows) {  // the 3D default: the same order
   check_list_rows<3>(55, true, 2, true);
-}
-// The team build (gpu.list_lanes) writes the same rows: teams of 4 and of a whole warp, per-cell and row walks.
-TEST(NeighbourSearch, TeamBuiltRowsHoldTheCellWalk2D) { check_list_rows<2>(55, false, 1, false, 4); }
-TEST(NeighbourSearch, TeamBuiltRowsHoldTheCellWalk3DHalfCellsRows) { check_list_rows<3>(56, false, 2, true, 32); }
-TEST(NeighbourSearch, TeamBuiltWallRowsHoldTheirFluidNeighboursOnly2D) { check_list_rows<2>(57, true, 1, true, 8); }
-TEST(NeighbourSearch, TeamBuiltWallRowsHoldTheirFluidNeighboursOnly3DHalfCells) {
-  check_list_rows<3>(58, true, 2, true, 4);
 }
 TEST(NeighbourSearch, ListWithoutSkin2DPeriodicX) { check_against_brute_force(make_case<2>(45, 1u, 800), 0, 0, true); }
 

@@ -104,7 +104,6 @@ TEST(Hydrostatic, LaneCountsMustBePowersOfTwo) {
   EXPECT_EQ(numerics_from(p).lanes, 0);  // auto: resolved by the solver from the particle count
   EXPECT_EQ(numerics_from(p).wall_lanes, 8);
   EXPECT_EQ(numerics_from(p).wall_list, -1);
-  EXPECT_EQ(numerics_from(p).list_lanes, 1);
   // The measured defaults (docs/performance.md, fast path steps 3-4).
   EXPECT_EQ(auto_lanes(27840, 2), 4);
   EXPECT_EQ(auto_lanes(108090, 2), 2);
@@ -129,10 +128,6 @@ TEST(Hydrostatic, LaneCountsMustBePowersOfTwo) {
   resolve_teams(n, 27840, 1000, 2);
   EXPECT_EQ(n.lanes, 4);
   EXPECT_EQ(n.wall_list, 1);
-  EXPECT_EQ(n.list_lanes, 1);  // the default is kept
-  n.list_lanes = 0;
-  resolve_teams(n, 27840, 1000, 2);
-  EXPECT_EQ(n.list_lanes, 4);  // 0: the loops' team
   n.lanes = 1;
   n.wall_list = 0;
   resolve_teams(n, 27840, 1000, 2);  // explicit choices are kept
@@ -142,7 +137,7 @@ TEST(Hydrostatic, LaneCountsMustBePowersOfTwo) {
   EXPECT_EQ(numerics_from(p).wall_list, 0);
   p.set_int("gpu.lanes", 4);
   EXPECT_EQ(numerics_from(p).lanes, 4);
-  for (const char* key : {"gpu.lanes", "gpu.wall_lanes", "gpu.list_lanes"}) {
+  for (const char* key : {"gpu.lanes", "gpu.wall_lanes"}) {
     ParamSet q;
     declare_engine_parameters(q, 1.0, 0.1, 1.3);
     q.set_int(key, 6);

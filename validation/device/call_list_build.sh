@@ -5,11 +5,16 @@
 #   whole    SPHERIC (the leapfrog) over its whole 1 s (10 x 580 steps after 20: steps 20-5 820, the run's 5 820
 #            steps), OLD, B, and B with gpu.list_lanes 4; the mean of the repeats is the whole run's ms/step;
 #   sweep    B's SPHERIC with gpu.list_lanes 1, 2, 8 and 32 over 3 x 600 steps;
-#   ncu      Nsight Compute of the list build in SPHERIC: OLD's and B's one-thread build, B's team build at 4 lanes;
-#   tests    test_neighbours on the GPU (the team-built rows against the cell walk, lanes 4, 8 and 32);
-#   collapse the 2D two-phase leapfrog at 1 mm and 2 mm, OLD against B (the build is rare there: expected equal);
+#   ncu      Nsight Compute of the list build in SPHERIC: OLD's and B's one-thread build, B's team build at 4 lanes
+#            (NCU_BUILDS "label=dir|[case@]overrides|kernel-regex ...", one launch after NCU_SKIP = 2);
+#   tests    GPU tests, TESTS (call_hold_and_collapse.sh's form; default test_neighbours:*);
+#   collapse the 2D two-phase leapfrog at 1 mm and 2 mm, OLD against B (COLLAPSE_BUILDS: ab_binaries.sh's builds);
+#   (WHOLE_BUILDS replaces the builds of whole.)
 #   dense    collapse_runs.sh: the dense column, leapfrog, 2 mm, to 33 s, with DENSE_B's column_collapse, resumed
-#            from runs/dense-verlet when carried; what it leaves in $OUT/runs.tar.gz continues it.
+#            from runs/dense-verlet when carried; what it leaves in dense/runs.tar.gz continues it.
+#   deposit  the 3 mm deposit's hold under still water (water_variants.sh, dep-3mm, DEPOSIT_B's column_collapse), from
+#            waters/dep-3mm or the tracked state, for what is left of the budget; its state in deposit/waters.tar.gz.
+# Everything but summary.txt comes back in $OUT/parts.tar.gz.
 #   B=devbin/cc31 OLD=devbin/cc29 DENSE_B=devbin/cc29 BUDGET=560 validation/device/call_list_build.sh
 set -uo pipefail
 T0=$(date +%s)
@@ -34,24 +39,29 @@ ab() {  # dir steps repeats cases builds
 }
 for part in $PARTS; do
   case $part in
-    whole) ab whole 580 10 "$SP" "old=$OLD:$V new=$B:$V team4=$B:$V,gpu.list_lanes=4" ;;
+    whole) ab whole 580 10 "$SP" "${WHOLE_BUILDS:-old=$OLD:$V new=$B:$V team4=$B:$V,gpu.list_lanes=4}" ;;
     sweep) ab sweep 600 3 "$SP" "l1=$B:$V l2=$B:$V,gpu.list_lanes=2 l8=$B:$V,gpu.list_lanes=8 l32=$B:$V,gpu.list_lanes=32" ;;
     ncu)
-      c="spheric_dam_break|scene.dp=0.0094,$V"
-      OUT="$OUT/ncu" B="$OLD" NCU_CASES="old-build|$c|FillNeighbourList|2|1" validation/device/ncu_kernels.sh > res/ncu-old.log 2>&1
-      OUT="$OUT/ncu" B="$B" NCU_CASES="new-build|$c|FillNeighbourList<|2|1;team4-build|$c,gpu.list_lanes=4|FillNeighbourListTeam|2|1" \
-        validation/device/ncu_kernels.sh > res/ncu-new.log 2>&1
+      # NCU_BUILDS: "label=dir|case-overrides|kernel-regex ..." (ncu_kernels.sh's form, one launch after 2 skipped)
+      c="scene.dp=0.0094,$V"
+      for nb in ${NCU_BUILDS:-old=$OLD|$c|FillNeighbourList new=$B|$c|FillNeighbourList< team4=$B|$c,gpu.list_lanes=4|FillNeighbourListTeam}; do
+        lbl="${nb%%=*}"; rest="${nb#*=}"; dir="${rest%%|*}"; rest="${rest#*|}"
+        ncase="${NCU_CASE:-spheric_dam_break}"; [ "${rest#*@}" != "$rest" ] && ncase="${rest%%@*}" && rest="${rest#*@}"
+        OUT="$OUT/ncu" B="$dir" NCU_CASES="$lbl|$ncase|${rest%%|*}|${rest#*|}|${NCU_SKIP:-2}|${NCU_COUNT:-1}" \
+          validation/device/ncu_kernels.sh >> res/ncu.log 2>&1
+      done
       log "ncu done"
       cat "$OUT/ncu/summary.txt" >> "$OUT/summary.txt" 2>/dev/null ;;
     tests)
-      OUT="$OUT" B="$B" BUDGET=$(( BUDGET - $(now) )) PARTS=tests TESTS="test_neighbours:*" \
+      OUT="$OUT" B="$B" BUDGET=$(( BUDGET - $(now) )) PARTS=tests TESTS="${TESTS:-test_neighbours:*}" \
         validation/device/call_hold_and_collapse.sh > res/tests.log 2>&1
-      log "tests rc $?" ;;
-    collapse) ab collapse 600 3 "column_collapse:scene.dp=0.001,$V;column_collapse:scene.dp=0.002,$V" "old=$OLD new=$B" ;;
+      log "tests rc $?"
+      grep -h "rc \|FAILED\|PASSED" "$OUT"/test_*.log 2>/dev/null | tail -20 >> "$OUT/summary.txt" ;;
+    collapse) ab collapse 600 3 "column_collapse:scene.dp=0.001,$V;column_collapse:scene.dp=0.002,$V" "${COLLAPSE_BUILDS:-old=$OLD new=$B}" ;;
     dense)
       left=$(( BUDGET - $(now) - 45 ))
       if [ "$left" -gt 30 ]; then
-        OUT="$OUT" BIN="$DENSE_B" BUDGET=$left SERIAL=1 \
+        OUT="$OUT/dense" BIN="$DENSE_B" BUDGET=$left SERIAL=1 \
           RUNS="dense-verlet:--scene.configuration,dense,--time.end,33,--time.integrator,verlet" \
           validation/device/collapse_runs.sh > res/dense.log 2>&1
         log "dense rc $?"
@@ -59,7 +69,21 @@ for part in $PARTS; do
       else
         log "dense: no time left ($left s)"
       fi ;;
-    *) log "unknown part '$part' (whole, sweep, ncu, tests, collapse, dense)" ;;
+    deposit)
+      # the 3 mm deposit's hold (docs/stability.md, session 19), resumed from its tracked state, alone on the card
+      [ -f waters/dep-3mm/checkpoint.h5 ] || { mkdir -p waters && tar xzf "${DEPOSIT_STATE:-validation/device/state/deposit-3mm-42.5s-session19.tar.gz}" -C waters; }
+      left=$(( BUDGET - $(now) - 45 ))
+      if [ "$left" -gt 30 ]; then
+        OUT="$OUT/deposit" B="${DEPOSIT_B:-$OLD}" SHARE=$left MPS=0 VARIANTS=dep-3mm validation/device/water_variants.sh > res/deposit.log 2>&1
+        log "deposit rc $?"
+        cat "$OUT/deposit/waters-summary.txt" >> "$OUT/summary.txt" 2>/dev/null
+      else
+        log "deposit: no time left ($left s)"
+      fi ;;
+    *) log "unknown part '$part' (whole, sweep, ncu, tests, collapse, dense, deposit)" ;;
   esac
 done
+# The device returns a limited number of files: the parts' folders go back as one archive.
+tar czf "$OUT/parts.tar.gz" -C "$OUT" --exclude=parts.tar.gz --exclude=summary.txt . 2>/dev/null \
+  && find "$OUT" -mindepth 1 -maxdepth 1 ! -name parts.tar.gz ! -name summary.txt -exec rm -rf {} +
 log "call done"

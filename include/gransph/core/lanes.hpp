@@ -32,16 +32,6 @@ struct Lanes {
 #endif
     return x;
   }
-  /// Bit k set when lane k's p is true (bits 0 .. size-1, the team's own). All lanes of the team must call it.
-  GRANSPH_INLINE unsigned ballot(bool p) const {
-#if defined(__CUDA_ARCH__)
-    return (__ballot_sync(mask, p) & mask) >> (__ffs(mask) - 1);
-#else
-    return p ? 1u : 0u;
-#endif
-  }
-  /// The team's lanes below this one, as bits of ballot().
-  GRANSPH_INLINE unsigned below() const { return (1u << lane) - 1u; }
 };
 #else
 /// The team of one particle (CPU backend: one lane).
@@ -50,19 +40,8 @@ struct Lanes {
   static constexpr int size = 1;
   template <class T>
   T sum(T x) const { return x; }
-  unsigned ballot(bool p) const { return p ? 1u : 0u; }
-  unsigned below() const { return 0u; }
 };
 #endif
-
-/// Number of set bits (the kept candidates of a ballot).
-GRANSPH_INLINE int popcount(unsigned x) {
-#if defined(__CUDA_ARCH__)
-  return __popc(x);
-#else
-  return __builtin_popcount(x);
-#endif
-}
 
 /// Component-wise team sums of vectors and matrices.
 template <int D, class T>

@@ -53,6 +53,9 @@ struct CellGrid {
   /// r_a - r_b with the minimum-image convention on periodic axes.
   GRANSPH_INLINE Vec<D, T> displacement(const Vec<D, T>& xa, const Vec<D, T>& xb) const {
     Vec<D, T> r = xa - xb;
+    // Without a periodic axis, one uniform branch per candidate instead of D predicated tests: the list build, which
+    // is bound by its instructions (78 % of the SMs' issue in SPHERIC, session 20), does this for ~900 candidates.
+    if (periodic == 0u) return r;
     for (int a = 0; a < D; ++a) {
       if (is_periodic(a)) {
         const T half = T(0.5) * length[a];
@@ -281,23 +284,6 @@ GRANSPH_INLINE void for_each_neighbour_rows(const CellGrid<D, T>& g, const index
                                             const int* ca, T support2, Fn& fn, First first, Stride stride) {
   for_each_row_range<R>(g, cell_start, cell_end, xa, ca, support2,
                         [&](index_t s, index_t e) { visit_range(g, pos, xa, support2, fn, s, e, first, stride); });
-}
-
-/// Calls visit(s, e) with the sorted particle ranges that for_each_neighbour_dispatch's loop visits, in its order:
-/// the pruned rows (row_ranges) or the cells around xa.
-template <int D, class T, class Visit>
-GRANSPH_INLINE void for_each_candidate_range(const CellGrid<D, T>& g, const index_t* cell_start,
-                                             const index_t* cell_end, const Vec<D, T>& xa, T support2,
-                                             Visit&& visit) {
-  int ca[D];
-  for (int a = 0; a < D; ++a) ca[a] = g.coord(xa[a], a);
-  if (g.row_ranges) {
-    if (g.reach == 2) for_each_row_range<2>(g, cell_start, cell_end, xa, ca, support2, visit);
-    else for_each_row_range<1>(g, cell_start, cell_end, xa, ca, support2, visit);
-  } else {
-    if (g.reach == 2) for_each_cell_around<2>(g, cell_start, cell_end, ca, visit);
-    else for_each_cell_around<1>(g, cell_start, cell_end, ca, visit);
-  }
 }
 
 /// Dispatches on the grid's reach and row_ranges.

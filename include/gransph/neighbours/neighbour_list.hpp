@@ -93,59 +93,6 @@ struct FillNeighbourList {
 #endif
   }
 };
-/// The same rows built by a team of lanes per particle (lanes.hpp; gpu.list_lanes): the lanes test consecutive
-/// candidates of each range the walk visits (neighbouring lanes load neighbouring positions), and a ballot gives each
-/// candidate kept its place in the row, so the row holds the walk's candidates in the walk's order: the entries of
-/// FillNeighbourList, whatever the team's size. Each lane stores its own entries (4 B each, consecutive within the
-/// team); one lane is FillNeighbourList's walk without its chunked stores.
-template <int D>
-struct FillNeighbourListTeam {
-  CellGrid<D, real> grid;
-  const index_t* cell_start;
-  const index_t* cell_end;
-  const Vec<D, real>* pos;
-  real cutoff2;
-  index_t* index;
-  index_t* count;
-  index_t capacity;
-  const std::uint8_t* wall_types = nullptr;  ///< as FillNeighbourList::wall_types
-  GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
-    index_t c = 0;  // the same in every lane of the team: the sum of the ballots' counts
-    index_t* row = index + static_cast<std::size_t>(a) * capacity;
-    const Vec<D, real> xa = pos[a];
-    const unsigned below = L.below();
-    // A wall's row keeps its moving candidates only; in a cell those come first (the sort key), so the cell's loop
-    // stops at the chunk that holds its first wall, as for_each_moving_candidate's does.
-    const bool moving_only = wall_types && wall_types[a] != 0;
-    auto take = [&](index_t s, index_t e) {
-      for (index_t t = s; t < e; t += static_cast<index_t>(L.size)) {
-        const index_t b = t + static_cast<index_t>(L.lane);
-        const bool wall = moving_only && b < e && wall_types[b] != 0;
-        bool keep = false;
-        if (b < e && !wall) {
-          auto mark = [&keep](index_t, const Vec<D, real>&, real) { keep = true; };
-          visit_candidate(grid, pos, xa, cutoff2, mark, b);  // the walk's own test
-        }
-        const unsigned kept = L.ballot(keep);
-        if (keep) {
-          const index_t k = c + static_cast<index_t>(popcount(kept & below));
-          if (k < capacity) row[k] = b;
-        }
-        c += static_cast<index_t>(popcount(kept));
-        if (moving_only && L.ballot(wall) != 0u) break;
-      }
-    };
-    if (moving_only) {
-      int ca[D];
-      for (int d = 0; d < D; ++d) ca[d] = grid.coord(xa[d], d);
-      if (grid.reach == 2) for_each_cell_around<2>(grid, cell_start, cell_end, ca, take);
-      else for_each_cell_around<1>(grid, cell_start, cell_end, ca, take);
-    } else {
-      for_each_candidate_range(grid, cell_start, cell_end, xa, cutoff2, take);
-    }
-    if (L.lane == 0) count[a] = c;
-  }
-};
 struct RowLength {
   const index_t* count;
   GRANSPH_HD double operator()(index_t i) const { return double(count[i]); }
@@ -160,24 +107,15 @@ class NeighbourList {
   /// max-reduction per build checks the capacity; a fuller row grows it (with 1/8 to spare, rounded up to a whole
   /// chunk) and the build is redone. With `wall_types` (the particle types, 0 = moving), the rows of the walls
   /// (type != 0) hold their moving neighbours only: for solvers in which no pass reads a wall's wall neighbours.
-  ///
-  /// `lanes` > 1: a team of that many GPU threads builds each row (FillNeighbourListTeam: the same rows); 1: one
-  /// thread per row with whole-chunk stores. The CPU backend runs the team form with one lane.
   void build(const CellGrid<D, real>& grid, const index_t* cell_start, const index_t* cell_end,
-             const Vec<D, real>* pos, index_t n, real cutoff, const std::uint8_t* wall_types = nullptr,
-             int lanes = 1) {
+             const Vec<D, real>* pos, index_t n, real cutoff, const std::uint8_t* wall_types = nullptr) {
     count_.resize(n);
     const real cutoff2 = cutoff * cutoff;
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (index_.size() < static_cast<std::size_t>(n) * capacity_) index_.resize(static_cast<std::size_t>(n) * capacity_);
-      if (lanes > 1)
-        parallel_for_lanes("neighbour_list", n, lanes,
-                           detail::FillNeighbourListTeam<D>{grid, cell_start, cell_end, pos, cutoff2, index_.data(),
-                                                            count_.data(), capacity_, wall_types});
-      else
-        parallel_for("neighbour_list", n,
-                     detail::FillNeighbourList<D>{grid, cell_start, cell_end, pos, cutoff2, index_.data(),
-                                                  count_.data(), capacity_, wall_types});
+      parallel_for("neighbour_list", n,
+                   detail::FillNeighbourList<D>{grid, cell_start, cell_end, pos, cutoff2, index_.data(), count_.data(),
+                                                capacity_, wall_types});
       longest_ = static_cast<index_t>(reduce_max<double>(n, detail::RowLength{count_.data()}, 0.0));
       if (longest_ <= capacity_) break;
       capacity_ = (longest_ + longest_ / 8 + 4 + detail::kListChunk - 1) / detail::kListChunk * detail::kListChunk;

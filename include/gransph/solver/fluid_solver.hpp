@@ -60,9 +60,6 @@ struct Numerics {
   bool wall_no_tension = true;      ///< Adami walls: extrapolated fluid pressure floored at p_background
   int lanes = 0;       ///< GPU threads per particle in the mixture/fluid passes (lanes.hpp); 0: auto_lanes(n, dim)
   int wall_lanes = 8;  ///< GPU threads per wall particle in the wall passes when they run over the wall list
-  /// GPU threads per row in the Verlet lists' build (NeighbourList::build: 1 one thread with whole-chunk stores,
-  /// more a team with ordered stores; the same rows); 0: the neighbour loops' team (lanes)
-  int list_lanes = 1;
   int wall_list = -1;  ///< 1: wall passes over the wall list; 0: over all particles (the reference); -1: auto
   /// The pressure pass (single-phase) or the state pass (two-phase) packs what the neighbour loops read of a
   /// neighbour into one record per particle (kernels/pair_state.cuh; same results; in float 48 B more per particle,
@@ -231,7 +228,6 @@ class FluidSolver {
     n_ = store_.size();
     const index_t walls = count_walls(particles.type);
     resolve_teams(num_, n_, walls, D);
-    nb_.set_list_lanes(num_.list_lanes);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
     if (num_.pair_records) pair_.resize(n_);  // written by every pressure update before a neighbour loop reads it

@@ -85,7 +85,6 @@ class GranularSolver {
     // Granular scenes keep the 2D rule of auto_lanes in 3D too: its 3D rule (4 lanes) was measured on single-phase
     // SPHERIC, and in the 3D two-phase slab (278 400 particles) 2 lanes were the fastest, 4 lost 10-11 % (session 19).
     resolve_teams(num_, n_, walls, 2);
-    nb_.set_list_lanes(num_.list_lanes);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
     // Derived fields; the fluid and relative-motion ones only in two-phase scenes.

@@ -45,9 +45,6 @@ class NeighbourMaintenance {
     due_ = true;
   }
 
-  /// GPU threads per row of the Verlet lists' build (NeighbourList::build; the solvers' Numerics::list_lanes).
-  void set_list_lanes(int lanes) { list_lanes_ = lanes; }
-
   /// True when the next step must rebuild first.
   bool due() const { return due_ || every_step_; }
   /// Makes the next step rebuild (after particles were moved from outside the step, e.g. a gate lifted out).
@@ -114,7 +111,7 @@ class NeighbourMaintenance {
     if (!use_list_) return;
     try {
       list_.build(ns_.grid(), ns_.cell_start(), ns_.cell_end(), ref_.data(), n, cutoff_,
-                  wall_rows_fluid_only_ ? type : nullptr, list_lanes_);
+                  wall_rows_fluid_only_ ? type : nullptr);
     } catch (const std::exception& e) {
 #if defined(GRANSPH_BACKEND_CUDA)
       (void)cudaGetLastError();  // a failed cudaMalloc is not sticky: clear it so later launches do not report it
@@ -134,7 +131,6 @@ class NeighbourMaintenance {
   bool wall_rows_fluid_only_ = false;
   bool every_step_ = true;
   bool use_list_ = false;
-  int list_lanes_ = 1;
   real cutoff_ = 0;
   bool due_ = true;
 };

@@ -75,12 +75,11 @@ inline int auto_lanes(index_t n, int dim) {
 /// Whether the wall passes run over the wall list: it paid where walls are a few per cent of the particles (the 2D
 /// collapse) and cost 3.6 % where they are 40 % (SPHERIC's tank shell).
 inline bool auto_wall_list(index_t n, index_t walls) { return 4ull * walls <= n; }
-/// Replaces the "auto" choices of the GPU teams (Numerics::lanes 0, list_lanes 0, wall_list -1) by the measured
+/// Replaces the "auto" choices of the GPU teams (Numerics::lanes 0, Numerics::wall_list -1) by the measured
 /// defaults for n particles of which `walls` are walls.
 template <class Num>
 void resolve_teams(Num& num, index_t n, index_t walls, int dim) {
   if (num.lanes <= 0) num.lanes = auto_lanes(n, dim);
-  if (num.list_lanes <= 0) num.list_lanes = num.lanes;
   if (num.wall_list < 0) num.wall_list = auto_wall_list(n, walls) ? 1 : 0;
 }
 
