@@ -321,6 +321,31 @@ TEST(ColumnCollapse, NeighbourListGivesTheSameState) {
   }
 }
 
+// The end-of-step reduction inside the update's kernel (Numerics::fused_end_reduction) against its own pass, with
+// both integrators: 300 steps of the loose column give the same dt and the same bits.
+TEST(ColumnCollapse, FusedEndOfStepReductionGivesTheSameState) {
+  for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
+    auto c = ColumnCollapseConfig::paper("loose");
+    c.dp = 6e-3;
+    auto built = build_column_collapse(c);
+    Numerics with, without;
+    with.integrator = without.integrator = integrator;
+    with.dt_on_device = without.dt_on_device = true;
+    with.fused_end_reduction = true;
+    without.fused_end_reduction = false;
+    Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
+    Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
+    for (int k = 0; k < 300; ++k) {
+      a.step();
+      b.step();
+      ASSERT_EQ(a.dt(), b.dt()) << "step " << k;
+    }
+    EXPECT_EQ(a.time(), b.time());
+    EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds());
+    expect_same_state(a, b, integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint");
+  }
+}
+
 // The time step chosen on the device (Numerics::dt_on_device) against the host's: the loose column through 300
 // adaptive steps (and a fixed dt, whose check steps alternate with host-side steps) gives the same bits and the same
 // dt; a dt below dt_min stops both ways with the same message and the state of the step's start.

@@ -221,6 +221,26 @@ TEST(DamBreak, DtOnDeviceGivesTheSameState) {
   });
 }
 
+// The end-of-step reduction inside the update's kernel (Numerics::fused_end_reduction) against its own pass: the same
+// watchdog, skin and speed maxima from the same values, so the same rebuild decisions, dt and bits, with both
+// integrators and both wall models. The CPU runs the fused path as the GPU does (the step record is host memory).
+TEST(DamBreak, FusedEndOfStepReductionGivesTheSameState) {
+  for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
+    Numerics with, without;
+    with.integrator = without.integrator = integrator;
+    with.dt_on_device = without.dt_on_device = true;
+    with.fused_end_reduction = true;
+    without.fused_end_reduction = false;
+    expect_same_surge(with, without, [](auto& a, auto& b) {
+      EXPECT_EQ(a.time(), b.time());
+      EXPECT_EQ(a.dt(), b.dt());
+      EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds());
+      EXPECT_GT(a.neighbour_builds(), 1u);
+      EXPECT_GT(a.diagnostics().kinetic_energy, 1.0);
+    });
+  }
+}
+
 // The leapfrog (time.integrator = verlet) keeps its level n - 1 and the lagged dissipative rates through the sorts;
 // with it too, the dt chosen on the device and the packed records leave the surge the same to the bit.
 TEST(DamBreak, VerletDtOnDeviceAndPairRecordsGiveTheSameState) {
