@@ -41,6 +41,7 @@ GRANSPH_HD inline ChainStart<T> leapfrog_chain_start(bool euler, T value_n, T ca
   return ChainStart<T>{euler ? value_n : value_prev, euler ? carry_n : carry_prev};
 }
 
+/// The stages below load everything they need before they store anything (leapfrog_chain_start says why).
 template <int D>
 struct Predictor {
   ParticleView<D> p;
@@ -53,16 +54,26 @@ struct Predictor {
   GRANSPH_HD void operator()(index_t a) const {
     if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
     const real half_dt = step.value();
-    pos0[a] = p.pos[a];
-    vel0[a] = p.vel[a];
-    rho0[a] = p.rho[a];
-    if (p.type[a] == static_cast<std::uint8_t>(ParticleType::wall)) {
-      if (evolve_wall_density) p.rho[a] = p.rho[a] + half_dt * p.drho[a];
+    const Vec<D, real> x = p.pos[a];
+    const Vec<D, real> u = p.vel[a];
+    const real rho = p.rho[a];
+    const bool wall = p.type[a] == static_cast<std::uint8_t>(ParticleType::wall);
+    if (wall) {
+      const real rho_half = evolve_wall_density ? rho + half_dt * p.drho[a] : rho;
+      pos0[a] = x;
+      vel0[a] = u;
+      rho0[a] = rho;
+      if (evolve_wall_density) p.rho[a] = rho_half;
       return;
     }
-    p.pos[a] = grid.wrap(p.pos[a] + p.vel[a] * half_dt);
-    p.vel[a] = p.vel[a] + p.acc[a] * half_dt;
-    p.rho[a] = p.rho[a] + half_dt * p.drho[a];
+    const Vec<D, real> acc = p.acc[a];
+    const real drho = p.drho[a];
+    pos0[a] = x;
+    vel0[a] = u;
+    rho0[a] = rho;
+    p.pos[a] = grid.wrap(x + u * half_dt);
+    p.vel[a] = u + acc * half_dt;
+    p.rho[a] = rho + half_dt * drho;
   }
 };
 
@@ -82,11 +93,18 @@ struct Corrector {
       if (evolve_wall_density) p.rho[a] = compensated_add(rho0[a], dt * p.drho[a], p.rho_carry[a]);
       return;
     }
-    const Vec<D, real> v_new = vel0[a] + p.acc[a] * dt;
+    const Vec<D, real> u0 = vel0[a];
+    const Vec<D, real> v_new = u0 + p.acc[a] * dt;
     // Compensated (Kahan) position update: increments below half the ulp of x are kept in pos_carry, not lost.
-    p.pos[a] = grid.wrap(compensated_add(pos0[a], (vel0[a] + v_new) * (real(0.5) * dt), p.pos_carry[a]));
+    Vec<D, real> pos_carry = p.pos_carry[a];
+    const Vec<D, real> x = grid.wrap(compensated_add(pos0[a], (u0 + v_new) * (real(0.5) * dt), pos_carry));
+    real rho_carry = p.rho_carry[a];
+    const real rho = compensated_add(rho0[a], dt * p.drho[a], rho_carry);
+    p.pos[a] = x;
+    p.pos_carry[a] = pos_carry;
     p.vel[a] = v_new;
-    p.rho[a] = compensated_add(rho0[a], dt * p.drho[a], p.rho_carry[a]);
+    p.rho[a] = rho;
+    p.rho_carry[a] = rho_carry;
   }
 };
 
