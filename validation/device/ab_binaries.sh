@@ -22,8 +22,9 @@ for spec in "${cases[@]}"; do
       --label "$label" --json "$OUT/abbuilds.json" --csv "$OUT/abbuilds.csv" > "$OUT/ab-now.log" 2>&1
     rc=$?
     cat "$OUT/ab-now.log" >> "$OUT/abbuilds.log"
-    echo "$c ($o) $label (${dir}${extra:+ $extra}${envs:+ $envs}) rc $rc: $(grep -E 'ms/step \(' "$OUT/ab-now.log" | tail -1 | cut -c1-200)" \
+    echo "$c ($o) $label (${dir}${extra:+ $extra}${envs:+ $envs}) rc $rc: $(grep -E 'ms/step \(min' "$OUT/ab-now.log" | tail -1 | cut -c1-200)" \
       | tee -a "$OUT/summary.txt"
+    grep -F 'repeats in order' "$OUT/ab-now.log" | tail -1 | tee -a "$OUT/summary.txt"  # since dfec204's bench
   done
 done
 rm -f "$OUT/ab-now.log"
