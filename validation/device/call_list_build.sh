@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
-# Session 20's device call: SPHERIC's list build (a row's range from two table loads; the team build, gpu.list_lanes)
-# against the binaries before it (OLD), then the dense column with the two-phase leapfrog at 2 mm for what is left of
-# the budget. Parts, in the order PARTS names them:
+# Session 20's device call: SPHERIC's list build and the leapfrog's updates against the binaries before them (OLD),
+# then long runs for what is left of the budget. (Session 20's first call also swept gpu.list_lanes, the team-built
+# list, with a part "sweep"; both are gone: docs/performance.md, session 20.) Parts, in the order PARTS names them:
 #   whole    SPHERIC (the leapfrog) over its whole 1 s (10 x 580 steps after 20: steps 20-5 820, the run's 5 820
-#            steps), OLD, B, and B with gpu.list_lanes 4; the mean of the repeats is the whole run's ms/step;
-#   sweep    B's SPHERIC with gpu.list_lanes 1, 2, 8 and 32 over 3 x 600 steps;
-#   ncu      Nsight Compute of the list build in SPHERIC: OLD's and B's one-thread build, B's team build at 4 lanes
+#            steps), OLD and B; the mean of the repeats is the whole run's ms/step;
+#   ncu      Nsight Compute of the list build in SPHERIC, OLD's and B's
 #            (NCU_BUILDS "label=dir|[case@]overrides|kernel-regex ...", one launch after NCU_SKIP = 2);
 #   tests    GPU tests, TESTS (call_hold_and_collapse.sh's form; default test_neighbours:*);
 #   collapse the 2D two-phase leapfrog at 1 mm and 2 mm, OLD against B (COLLAPSE_BUILDS: ab_binaries.sh's builds);
@@ -23,7 +22,7 @@ B="${B:-devbin/cc31}"
 OLD="${OLD:-devbin/cc29}"
 DENSE_B="${DENSE_B:-$OLD}"
 BUDGET="${BUDGET:-560}"
-PARTS="${PARTS:-whole sweep ncu tests collapse dense}"
+PARTS="${PARTS:-whole ncu tests collapse dense}"
 SP="spheric_dam_break:scene.dp=0.0094"
 V="time.integrator=verlet"
 mkdir -p "$OUT" res
@@ -39,12 +38,11 @@ ab() {  # dir steps repeats cases builds
 }
 for part in $PARTS; do
   case $part in
-    whole) ab whole 580 10 "$SP" "${WHOLE_BUILDS:-old=$OLD:$V new=$B:$V team4=$B:$V,gpu.list_lanes=4}" ;;
-    sweep) ab sweep 600 3 "$SP" "l1=$B:$V l2=$B:$V,gpu.list_lanes=2 l8=$B:$V,gpu.list_lanes=8 l32=$B:$V,gpu.list_lanes=32" ;;
+    whole) ab whole 580 10 "$SP" "${WHOLE_BUILDS:-old=$OLD:$V new=$B:$V}" ;;
     ncu)
       # NCU_BUILDS: "label=dir|case-overrides|kernel-regex ..." (ncu_kernels.sh's form, one launch after 2 skipped)
       c="scene.dp=0.0094,$V"
-      for nb in ${NCU_BUILDS:-old=$OLD|$c|FillNeighbourList new=$B|$c|FillNeighbourList< team4=$B|$c,gpu.list_lanes=4|FillNeighbourListTeam}; do
+      for nb in ${NCU_BUILDS:-old=$OLD|$c|FillNeighbourList new=$B|$c|FillNeighbourList}; do
         lbl="${nb%%=*}"; rest="${nb#*=}"; dir="${rest%%|*}"; rest="${rest#*|}"
         ncase="${NCU_CASE:-spheric_dam_break}"; [ "${rest#*@}" != "$rest" ] && ncase="${rest%%@*}" && rest="${rest#*@}"
         OUT="$OUT/ncu" B="$dir" NCU_CASES="$lbl|$ncase|${rest%%|*}|${rest#*|}|${NCU_SKIP:-2}|${NCU_COUNT:-1}" \
@@ -80,7 +78,7 @@ for part in $PARTS; do
       else
         log "deposit: no time left ($left s)"
       fi ;;
-    *) log "unknown part '$part' (whole, sweep, ncu, tests, collapse, dense, deposit)" ;;
+    *) log "unknown part '$part' (whole, ncu, tests, collapse, dense, deposit)" ;;
   esac
 done
 # The device returns a limited number of files: the parts' folders go back as one archive.
