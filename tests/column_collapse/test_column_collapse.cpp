@@ -107,6 +107,26 @@ void expect_same_state(Solver& a, Solver& b, const char* what) {
   EXPECT_EQ(a.dt(), b.dt()) << what;
   EXPECT_GT(a.diagnostics().max_speed_solid, 1e-3) << what;
 }
+
+/// The loose column at 6 mm stepped 300 times with `with` and with `without`, side by side: the same dt, adaptive
+/// limit and active limit at every step, the same rebuilds, and the same state to the bit at the end.
+void expect_same_steps(const Numerics& with, const Numerics& without, const char* what) {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  auto built = build_column_collapse(c);
+  Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
+  Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
+  for (int k = 0; k < 300; ++k) {
+    a.step();
+    b.step();
+    ASSERT_EQ(a.dt(), b.dt()) << what << ", step " << k;
+    ASSERT_EQ(a.dt_adaptive(), b.dt_adaptive()) << what << ", step " << k;
+    ASSERT_EQ(a.dt_limit(), b.dt_limit()) << what << ", step " << k;
+  }
+  EXPECT_EQ(a.time(), b.time()) << what;
+  EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds()) << what;
+  expect_same_state(a, b, what);
+}
 }  // namespace
 
 TEST(ColumnCollapse, StaticBehindTheGateThenCollapses) {
@@ -325,24 +345,12 @@ TEST(ColumnCollapse, NeighbourListGivesTheSameState) {
 // both integrators: 300 steps of the loose column give the same dt and the same bits.
 TEST(ColumnCollapse, FusedEndOfStepReductionGivesTheSameState) {
   for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
-    auto c = ColumnCollapseConfig::paper("loose");
-    c.dp = 6e-3;
-    auto built = build_column_collapse(c);
     Numerics with, without;
     with.integrator = without.integrator = integrator;
     with.dt_on_device = without.dt_on_device = true;
     with.fused_end_reduction = true;
     without.fused_end_reduction = false;
-    Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
-    Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
-    for (int k = 0; k < 300; ++k) {
-      a.step();
-      b.step();
-      ASSERT_EQ(a.dt(), b.dt()) << "step " << k;
-    }
-    EXPECT_EQ(a.time(), b.time());
-    EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds());
-    expect_same_state(a, b, integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint");
+    expect_same_steps(with, without, integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint");
   }
 }
 
@@ -351,24 +359,11 @@ TEST(ColumnCollapse, FusedEndOfStepReductionGivesTheSameState) {
 // dt; a dt below dt_min stops both ways with the same message and the state of the step's start.
 TEST(ColumnCollapse, DtOnDeviceGivesTheSameState) {
   for (double fixed : {0.0, 2e-5}) {
-    auto c = ColumnCollapseConfig::paper("loose");
-    c.dp = 6e-3;
-    auto built = build_column_collapse(c);
     Numerics with, without;
     with.dt_on_device = true;
     without.dt_on_device = false;
     with.fixed_dt = without.fixed_dt = fixed;
-    Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
-    Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
-    for (int k = 0; k < 300; ++k) {
-      a.step();
-      b.step();
-      ASSERT_EQ(a.dt(), b.dt()) << "step " << k;
-      ASSERT_EQ(a.dt_adaptive(), b.dt_adaptive()) << "step " << k;
-      ASSERT_EQ(a.dt_limit(), b.dt_limit()) << "step " << k;
-    }
-    EXPECT_EQ(a.time(), b.time());
-    expect_same_state(a, b, fixed > 0 ? "fixed dt" : "adaptive dt");
+    expect_same_steps(with, without, fixed > 0 ? "fixed dt" : "adaptive dt");
   }
   std::string messages[2];
   for (bool on_device : {false, true}) {
