@@ -57,23 +57,18 @@ struct Predictor {
     const Vec<D, real> x = p.pos[a];
     const Vec<D, real> u = p.vel[a];
     const real rho = p.rho[a];
-    const bool wall = p.type[a] == static_cast<std::uint8_t>(ParticleType::wall);
-    if (wall) {
-      const real rho_half = evolve_wall_density ? rho + half_dt * p.drho[a] : rho;
-      pos0[a] = x;
-      vel0[a] = u;
-      rho0[a] = rho;
-      if (evolve_wall_density) p.rho[a] = rho_half;
-      return;
-    }
-    const Vec<D, real> acc = p.acc[a];
-    const real drho = p.drho[a];
+    // a wall keeps its position and velocity; its density evolves if asked
+    const bool moves = p.type[a] != static_cast<std::uint8_t>(ParticleType::wall);
+    const bool evolves = moves || evolve_wall_density;
+    const Vec<D, real> acc = moves ? p.acc[a] : Vec<D, real>{};
+    const real drho = evolves ? p.drho[a] : real(0);
     pos0[a] = x;
     vel0[a] = u;
     rho0[a] = rho;
+    if (evolves) p.rho[a] = rho + half_dt * drho;
+    if (!moves) return;
     p.pos[a] = grid.wrap(x + u * half_dt);
     p.vel[a] = u + acc * half_dt;
-    p.rho[a] = rho + half_dt * drho;
   }
 };
 
