@@ -127,6 +127,27 @@ void expect_same_steps(const Numerics& with, const Numerics& without, const char
   EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds()) << what;
   expect_same_state(a, b, what);
 }
+
+/// The loose column at 6 mm with a gate (built.gate_first..gate_last), stepped 300 times by `a` and `b` side by side;
+/// the gate starts to rise at 1 m/s at step 50 (set_wall_velocity: the walls' records change, and they move). Both
+/// must end with the same state to the bit, compared after refresh() as output sees it.
+template <class Built>
+void expect_same_with_rising_gate(Solver& a, Solver& b, const Built& built, const char* what) {
+  for (int k = 0; k < 300; ++k) {
+    if (k == 50) {
+      a.set_wall_velocity(built.gate_first, built.gate_last, Vec<2, real>{{0, real(1)}});
+      b.set_wall_velocity(built.gate_first, built.gate_last, Vec<2, real>{{0, real(1)}});
+    }
+    a.step();
+    b.step();
+  }
+  EXPECT_GT(a.neighbour_builds(), 1u) << what;
+  ASSERT_EQ(a.size(), b.size()) << what;
+  a.refresh();
+  b.refresh();
+  expect_same_state(a, b, what);
+  EXPECT_TRUE(same_bits(a.solid_fraction(), b.solid_fraction())) << what;
+}
 }  // namespace
 
 TEST(ColumnCollapse, StaticBehindTheGateThenCollapses) {
@@ -253,26 +274,28 @@ TEST(ColumnCollapse, LeapfrogPorePressureIsNotNoisierThanTheMidpointScheme) {
 }
 
 // The packed neighbour records (numerics.pair_records, kernels/pair_state.cuh) hold copies of the fields the strain
-// and rates passes read, so the run is the same to the bit with and without them: the loose column with the
-// contraction term, turbulence and walls, through a neighbour rebuild.
+// and rates passes read (positions included: the list loops test the distance from the record's copy; and the strain
+// pass's p_s and viscosities, ClosureRecord), so the run is the same to the bit with and without them: the loose
+// column with the contraction term, turbulence and walls, through neighbour rebuilds; with both integrators, and a
+// gate that starts to rise at step 50 (the leapfrog's update then writes the moving walls' record positions itself).
 TEST(ColumnCollapse, PairRecordsGiveTheSameState) {
-  auto c = ColumnCollapseConfig::paper("loose");
-  c.dp = 6e-3;
-  auto built = build_column_collapse(c);
-  Numerics with, without;
-  with.pair_records = true;
-  without.pair_records = false;
-  Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
-  Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
-  EXPECT_TRUE(a.pair_records());
-  EXPECT_FALSE(b.pair_records());
-  for (int k = 0; k < 300; ++k) {
-    a.step();
-    b.step();
+  for (const TimeIntegrator ti : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
+    SCOPED_TRACE(ti == TimeIntegrator::verlet ? "verlet" : "midpoint");
+    auto c = ColumnCollapseConfig::paper("loose");
+    c.dp = 6e-3;
+    c.gate_open_time = 10;  // a gate in the scene (lifted below, not removed)
+    auto built = build_column_collapse(c);
+    ASSERT_GT(built.gate_last, built.gate_first);
+    Numerics with, without;
+    with.integrator = without.integrator = ti;
+    with.pair_records = true;
+    without.pair_records = false;
+    Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
+    Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
+    EXPECT_TRUE(a.pair_records());
+    EXPECT_FALSE(b.pair_records());
+    expect_same_with_rising_gate(a, b, built, "pair records");
   }
-  EXPECT_GT(a.neighbour_builds(), 1u);
-  ASSERT_EQ(a.size(), b.size());
-  expect_same_state(a, b, "");
 }
 
 // The two-phase leapfrog's update writes the next evaluation's phi_s, rho_f, p_f and records
@@ -291,19 +314,7 @@ TEST(ColumnCollapse, LeapfrogStateWrittenByTheUpdateGivesTheSameState) {
   Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
   Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
   b.set_state_in_update(false);
-  for (int k = 0; k < 300; ++k) {
-    if (k == 50) {  // the gate rises at 1 m/s
-      a.set_wall_velocity(built.gate_first, built.gate_last, Vec<2, real>{{0, real(1)}});
-      b.set_wall_velocity(built.gate_first, built.gate_last, Vec<2, real>{{0, real(1)}});
-    }
-    a.step();
-    b.step();
-  }
-  EXPECT_GT(a.neighbour_builds(), 1u);
-  a.refresh();
-  b.refresh();
-  expect_same_state(a, b, "state written by the update");
-  EXPECT_TRUE(same_bits(a.solid_fraction(), b.solid_fraction()));
+  expect_same_with_rising_gate(a, b, built, "state written by the update");
 }
 
 // Verlet lists (sph.neighbour_list) against the cell walk: the same pairs in the same order (the flume has no

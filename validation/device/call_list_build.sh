@@ -8,7 +8,7 @@
 #            (NCU_BUILDS "label=dir|[case@]overrides|kernel-regex ...", one launch after NCU_SKIP = 2);
 #   tests    GPU tests, TESTS (call_hold_and_collapse.sh's form; default test_neighbours:*);
 #   collapse the 2D two-phase leapfrog at 1 mm and 2 mm, OLD against B (COLLAPSE_BUILDS: ab_binaries.sh's builds);
-#   (WHOLE_BUILDS replaces the builds of whole.)
+#   (WHOLE_BUILDS replaces the builds of whole; COLLAPSE_CASES, ab_binaries.sh's cases, those of collapse.)
 #   dense    collapse_runs.sh: the dense column, leapfrog, 2 mm, to 33 s, with DENSE_B's column_collapse, resumed
 #            from runs/dense-verlet when carried; what it leaves in dense/runs.tar.gz continues it.
 #   deposit  the 3 mm deposit's hold under still water (water_variants.sh, dep-3mm, DEPOSIT_B's column_collapse), from
@@ -55,7 +55,8 @@ for part in $PARTS; do
         validation/device/call_hold_and_collapse.sh > res/tests.log 2>&1
       log "tests rc $?"
       grep -h "rc \|FAILED\|PASSED" "$OUT"/test_*.log 2>/dev/null | tail -20 >> "$OUT/summary.txt" ;;
-    collapse) ab collapse 600 3 "column_collapse:scene.dp=0.001,$V;column_collapse:scene.dp=0.002,$V" "${COLLAPSE_BUILDS:-old=$OLD new=$B}" ;;
+    collapse) ab collapse 600 3 "${COLLAPSE_CASES:-column_collapse:scene.dp=0.001,$V;column_collapse:scene.dp=0.002,$V}" \
+                "${COLLAPSE_BUILDS:-old=$OLD new=$B}" ;;
     dense)
       left=$(( BUDGET - $(now) - 45 ))
       if [ "$left" -gt 30 ]; then
