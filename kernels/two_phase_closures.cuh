@@ -169,8 +169,15 @@ struct GranularStrain {
     auto record_terms = [&](index_t b, const PairState<D>& nb, const Vec<D, real>& r, real r2) {
       if (b == a) return;
       const bool wall_b = nb.wall();
-      terms(wall_b, nb.mass() / nb.rho, nb.phi, wall_b ? g.vel_s_ghost[b] : nb.us, wall_b ? p.vel_ghost[b] : nb.uf,
-            r, r2);
+      // Not `wall_b ? g.vel_s_ghost[b] : nb.us`: a conditional between a global and the record's member selects
+      // an address, which puts the record on the stack (96-byte frame, local-memory traffic through L2: the strain
+      // pass took 67 us instead of 43 on the H200, session 22). Copies, then the ghosts over them for a wall.
+      Vec<D, real> usb = nb.us, ufb = nb.uf;
+      if (wall_b) {
+        usb = g.vel_s_ghost[b];
+        ufb = p.vel_ghost[b];
+      }
+      terms(wall_b, nb.mass() / nb.rho, nb.phi, usb, ufb, r, r2);
     };
     if (TwoPhase && list.index && g.pair) {
       // The records carry the positions: one record load per candidate.
