@@ -2,11 +2,10 @@
 /// @brief What the neighbour loops read of a neighbour, packed per particle so that a pair costs a few wide loads
 /// instead of one narrow load per field (numerics.pair_records).
 ///
-/// Two-phase: the strain and rates passes read, for every neighbour b, its position, type, mass, density, pressure,
-/// phi_s, rho_f and both velocities: eleven (2D) or fourteen (3D) numbers from nine arrays, each a separate load whose
-/// latency the loop waits for. The state pass (TwoPhaseState) copies them into one 16-byte-aligned record per
-/// particle, which the loops load whole (three 128-bit loads in 2D, in float); the strain pass adds what the rates
-/// pass reads of its results (ClosureRecord). Single-phase: FluidPairState, written by EosPressure. The values
+/// Two-phase: the strain and rates passes read, for every neighbour b, its type, mass, density, pressure, phi_s and
+/// both velocities: eight (2D) or ten (3D) numbers from seven arrays, each a separate load whose latency the loop
+/// waits for. The state pass (TwoPhaseState) copies them into one 16-byte-aligned record per particle, which the loops
+/// load whole (two 128-bit loads in 2D, in float). Single-phase: FluidPairState, written by EosPressure. The values
 /// are copies, so every sum is the same to the bit. Walls are flagged by a negative mass: every scene gives a wall
 /// particle the positive mass rho0 dp^D.
 #pragma once
@@ -16,31 +15,17 @@
 namespace gransph::kernels {
 
 /// One particle's record. The wall flag is the sign of the mass (walls store -m): one field less, and the mass of a
-/// pair is |m| exactly. The position comes first, as in FluidPairState: the Verlet-list loops of the strain and rates
-/// passes (for_each_listed_record) load a candidate's record whole and test its distance from the copy, one dependent
-/// load fewer per candidate (48 B in 2D and 64 B in 3D, in float; rho_f fills what was padding in 2D).
+/// pair is |m| exactly.
 template <int D>
 struct alignas(16) PairState {
-  Vec<D, real> x;  ///< position (a copy of pos: the distance test gives the same r to the bit)
   real m;    ///< mass, negative for wall particles
   real rho;  ///< rho~ (walls: from the extrapolated pressure, rewritten by GranularWallsA)
   real p;    ///< fluid pressure (walls: rewritten by GranularWallsA)
   real phi;  ///< solid volume fraction (0 for walls)
-  real rho_f;  ///< intrinsic fluid density (walls: 0, unused)
   Vec<D, real> uf;  ///< fluid velocity (walls: the wall's own velocity; the no-slip ghosts are read apart)
   Vec<D, real> us;  ///< solid velocity (walls: unused)
   GRANSPH_INLINE bool wall() const { return m < real(0); }
   GRANSPH_INLINE real mass() const { return m < real(0) ? -m : m; }
-};
-
-/// What the two-phase rates pass reads of a neighbour that the strain pass computed, in one 16-byte load instead of
-/// three narrow ones (with numerics.pair_records): written by GranularStrain for mixture particles and, for walls,
-/// the solid pressure by GranularWallsB. Copies of the fields p_s, eta_s, eta_f, so the sums keep their bits.
-struct alignas(16) ClosureRecord {
-  real p_s;    ///< solid pressure
-  real eta_s;  ///< rho_s (nu_s + nu_t,s) (walls: unused)
-  real eta_f;  ///< rho~ (nu_f + nu_t,f) (walls: unused)
-  real unused;
 };
 
 /// The single-phase fluid's record (FluidRates, AdamiWallState): position, mass (negative for walls), density,

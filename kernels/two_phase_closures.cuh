@@ -25,7 +25,6 @@ struct GranularView {
   Vec<D, real>* vel_s_ghost;  ///< wall particles: no-slip ghost of the solid velocity
   real* dsolid;      ///< dPhi/dt [m^D/s]
   PairState<D>* pair;  ///< two-phase: packed neighbour records (pair_state.cuh), or null (read field by field)
-  ClosureRecord* closure = nullptr;  ///< two-phase with records: the strain pass's results for the rates pass
 };
 
 /// Neighbour b's record as the two-phase neighbour loops read it: from the packed records the state pass wrote, or,
@@ -34,12 +33,10 @@ template <int D>
 GRANSPH_INLINE PairState<D> pair_state_of(const ParticleView<D>& p, const GranularView<D>& g, index_t b) {
   if (g.pair) return g.pair[b];
   PairState<D> s;
-  s.x = p.pos[b];
   s.m = p.type[b] == static_cast<std::uint8_t>(ParticleType::wall) ? -p.mass[b] : p.mass[b];
   s.rho = p.rho[b];
   s.p = p.pressure[b];
   s.phi = g.phi_s[b];
-  s.rho_f = g.rho_f[b];
   s.uf = p.vel[b];
   s.us = p.vel_s[b];
   return s;
@@ -87,14 +84,14 @@ GRANSPH_INLINE real solid_pair_flux(real c, real phi_a, real phi_b, real phi_don
   return -c * lambda;
 }
 
-/// Pass 1's work for mixture particle a at x with state (rho~, Phi, u_f, u_s): V = m / rho~, phi_s = Phi / V (clamped to
+/// Pass 1's work for mixture particle a with state (rho~, Phi, u_f, u_s): V = m / rho~, phi_s = Phi / V (clamped to
 /// [0, phi_max]), rho_f = rho~ / (1 - phi_s), p_f (5.17), and its record. Shared by TwoPhaseState and the leapfrog's
 /// update (GranularVerletStep), which calls it with the values it has just stored: the same operations on the same
 /// values, so the two give the same bits.
 template <int D>
 GRANSPH_INLINE void set_two_phase_state(const ParticleView<D>& p, const GranularView<D>& g,
-                                        const GranularModel<D>& m, index_t a, const Vec<D, real>& x, real rho,
-                                        real Phi, const Vec<D, real>& uf, const Vec<D, real>& us) {
+                                        const GranularModel<D>& m, index_t a, real rho, real Phi,
+                                        const Vec<D, real>& uf, const Vec<D, real>& us) {
   const real V = p.mass[a] / rho;
   real phi = Phi / V;
   phi = phi < real(0) ? real(0) : (phi > m.phi_max ? m.phi_max : phi);
@@ -103,7 +100,7 @@ GRANSPH_INLINE void set_two_phase_state(const ParticleView<D>& p, const Granular
   g.rho_f[a] = rf;
   const real pf = m.eos.pressure(rf);
   p.pressure[a] = pf;
-  if (g.pair) g.pair[a] = PairState<D>{x, p.mass[a], rho, pf, phi, rf, uf, us};
+  if (g.pair) g.pair[a] = PairState<D>{p.mass[a], rho, pf, phi, uf, us};
 }
 
 /// Pass 1, two-phase: set_two_phase_state of every mixture particle; a wall gets phi_s = 0 and its record.
@@ -116,11 +113,10 @@ struct TwoPhaseState {
     if (p.type[a] == static_cast<std::uint8_t>(ParticleType::wall)) {
       g.phi_s[a] = 0;
       // rho and p of a wall are rewritten by GranularWallsA, before any neighbour loop reads them
-      if (g.pair)
-        g.pair[a] = PairState<D>{p.pos[a], -p.mass[a], p.rho[a], p.pressure[a], real(0), real(0), p.vel[a], p.vel_s[a]};
+      if (g.pair) g.pair[a] = PairState<D>{-p.mass[a], p.rho[a], p.pressure[a], real(0), p.vel[a], p.vel_s[a]};
       return;
     }
-    set_two_phase_state(p, g, m, a, p.pos[a], p.rho[a], p.solid_volume[a], p.vel[a], p.vel_s[a]);
+    set_two_phase_state(p, g, m, a, p.rho[a], p.solid_volume[a], p.vel[a], p.vel_s[a]);
   }
 };
 
@@ -148,9 +144,25 @@ struct GranularStrain {
     const Vec<D, real> usa = TwoPhase ? p.vel_s[a] : p.vel[a];
     const Vec<D, real> ufa = p.vel[a];
     Mat<D, real> gs = Mat<D, real>::zero(), gf = Mat<D, real>::zero();
-    // One neighbour's terms, from its record or its fields (the same values).
-    auto terms = [&](bool wall_b, real Vb, real phib, const Vec<D, real>& usb, const Vec<D, real>& ufb,
-                     const Vec<D, real>& r, real r2) {
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
+      if (b == a) return;
+      bool wall_b;
+      real Vb, phib;
+      Vec<D, real> usb, ufb;
+      if constexpr (TwoPhase) {  // one record per neighbour (pair_state.cuh)
+        const PairState<D> nb = pair_state_of(p, g, b);
+        wall_b = nb.wall();
+        Vb = nb.mass() / nb.rho;
+        phib = nb.phi;
+        usb = wall_b ? g.vel_s_ghost[b] : nb.us;
+        ufb = wall_b ? p.vel_ghost[b] : nb.uf;
+      } else {
+        wall_b = p.type[b] == kWall;
+        Vb = p.mass[b] / p.rho[b];
+        phib = g.phi_s[b];
+        usb = wall_b ? p.vel_ghost[b] : p.vel[b];
+        ufb = usb;
+      }
       const Vec<D, real> gw = r * W.F(sqrt(r2));
       // The grain strain rate is measured between grain-bearing particles (and walls): a grain-free neighbour's
       // "solid velocity" is the fluid's, and counting it would load the bed surface with the fluid's shear.
@@ -164,38 +176,7 @@ struct GranularStrain {
         for (int i = 0; i < D; ++i)
           for (int j = 0; j < D; ++j) gf(i, j) += duf[i] * gw[j];
       }
-    };
-    // Two-phase: one record per neighbour (pair_state.cuh); walls enter with their no-slip ghosts.
-    auto record_terms = [&](index_t b, const PairState<D>& nb, const Vec<D, real>& r, real r2) {
-      if (b == a) return;
-      const bool wall_b = nb.wall();
-      // Not `wall_b ? g.vel_s_ghost[b] : nb.us`: a conditional between a global and the record's member selects
-      // an address, which puts the record on the stack (96-byte frame, local-memory traffic through L2: the strain
-      // pass took 67 us instead of 43 on the H200, session 22). Copies, then the ghosts over them for a wall.
-      Vec<D, real> usb = nb.us, ufb = nb.uf;
-      if (wall_b) {
-        usb = g.vel_s_ghost[b];
-        ufb = p.vel_ghost[b];
-      }
-      terms(wall_b, nb.mass() / nb.rho, nb.phi, usb, ufb, r, r2);
-    };
-    if (TwoPhase && list.index && g.pair) {
-      // The records carry the positions: one record load per candidate.
-      for_each_listed_record(grid, list, g.pair, xa, a, s * s, L, record_terms);
-    } else {
-      for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
-                            [&](index_t b, const Vec<D, real>& r, real r2) {
-                              if constexpr (TwoPhase) {
-                                record_terms(b, pair_state_of(p, g, b), r, r2);
-                              } else {
-                                if (b == a) return;
-                                // dry: vel is the grain velocity
-                                const bool wall_b = p.type[b] == kWall;
-                                const Vec<D, real> ub = wall_b ? p.vel_ghost[b] : p.vel[b];
-                                terms(wall_b, p.mass[b] / p.rho[b], g.phi_s[b], ub, ub, r, r2);
-                              }
-                            });
-    }
+    });
     gs = lane_sum(L, gs);
     if (TwoPhase && Turbulence) gf = lane_sum(L, gf);
     const real phi = g.phi_s[a];
@@ -221,18 +202,14 @@ struct GranularStrain {
     }
     g.p_s[a] = ps;
     real nu_s = closures::frictional_viscosity(mu, ps, m.rho_s, normS, m.visc);
-    real eta_f = 0;
     if (TwoPhase && Turbulence) {
       nu_s += closures::smagorinsky_viscosity(normS, phi, m.smagorinsky);
       const real nu_t = closures::smagorinsky_viscosity(strain_rate_norm<D>(gf), phi, m.smagorinsky);
-      eta_f = p.rho[a] * (m.nu_f + nu_t);
+      g.eta_f[a] = p.rho[a] * (m.nu_f + nu_t);
     } else if (TwoPhase) {
-      eta_f = p.rho[a] * m.nu_f;
+      g.eta_f[a] = p.rho[a] * m.nu_f;
     }
-    if (TwoPhase) g.eta_f[a] = eta_f;
-    const real eta_s = m.rho_s * nu_s;
-    g.eta_s[a] = eta_s;
-    if (TwoPhase && g.closure) g.closure[a] = ClosureRecord{ps, eta_s, eta_f, real(0)};  // for the rates pass
+    g.eta_s[a] = m.rho_s * nu_s;
     // p_s depends on the shear rate (collisional part (3.17), and the dilatancy factor of (3.16) through I_d^c2), so
     // it acts like a viscosity |dp_s/dgammadot| / rho_s, which the explicit step must resolve. The dilatancy factor's
     // tangent slope (by a finite difference) counts only with m.dilatancy_in_dt: it diverges as gammadot^(c2-1) just

@@ -77,38 +77,22 @@ struct GranularRates {
     real& drho_d = kSplit ? drho_split : drho;
     Vec<D, real>& af_d = kSplit ? af_split : af;
     Vec<D, real>& as_d = kSplit ? as_split : as;
-    // One neighbour's terms, from its records (pair_state.cuh) or its fields: the same values, so the same bits.
-    auto pair_terms = [&](index_t b, const PairState<D>& nb, const Vec<D, real>& r, real r2) {
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
+      const PairState<D> nb = pair_state_of(p, g, b);  // one record per neighbour (pair_state.cuh)
       const bool wall_b = nb.wall();
       const real F = W.F(sqrt(r2));
       const Vec<D, real> gw = r * F;
       const real mb = nb.mass(), rtb = nb.rho, Vb = mb / rtb;
       const Vec<D, real> ufb = nb.uf;
-      // What the strain pass computed of b (a wall's p_s is GranularWallsB's; its viscosities are not read).
-      real psb = 0, eta_sb = 0, eta_fb;
-      if (wall_b) {
-        eta_fb = rtb * m.nu_f;
-        if (solid_a) psb = g.p_s[b];
-      } else if (g.closure) {
-        const ClosureRecord cb = g.closure[b];
-        psb = cb.p_s;
-        eta_sb = cb.eta_s;
-        eta_fb = cb.eta_f;
-      } else {
-        eta_fb = g.eta_f[b];
-        if (solid_a) {
-          psb = g.p_s[b];
-          if (!m.implicit_viscosity) eta_sb = g.eta_s[b];
-        }
-      }
       drho += rta * Vb * dot(ufa - ufb, gw);
       G += gw * (Vb * (pa + nb.p));
       const Vec<D, real> ufb_v = wall_b ? p.vel_ghost[b] : ufb;
+      const real eta_fb = wall_b ? rtb * m.nu_f : g.eta_f[b];
       if (!m.implicit_fluid_viscosity) af_d += (ufa - ufb_v) * (mb * (eta_fa + eta_fb) * F / (rta * rtb));
       if (!wall_b) {
         if (m.delta > real(0)) {
-          real d = rfa - nb.rho_f;
+          real d = rfa - g.rho_f[b];
           if (m.delta_hydrostatic) d -= rho0 * dot(m.gravity, r) * inv_c02;
           drho_d += (real(1) - phia) * m.delta * m.h * c0 * Vb * real(2) * d * F;
         }
@@ -118,21 +102,14 @@ struct GranularRates {
       if (solid_a) {
         const Vec<D, real> usb = wall_b ? g.vel_s_ghost[b] : nb.us;
         if (!wall_b) as -= (nb.us - usa) * (Vb * dot(wa, gw));
-        as -= gw * (Vb * (psb - psa));
+        as -= gw * (Vb * (g.p_s[b] - psa));
         // Harmonic mean: the grain stress acts between grain-bearing particles only, so a neighbour without
         // grains (eta_s = 0, u_s = u_f) does not drag the bed along with the fluid. Equals eta_a + eta_b when equal.
         if (!m.implicit_viscosity) {  // else solved implicitly after the step (two_phase_implicit_viscosity.cuh)
-          as_d += (usa - usb) * (Vb * solid_pair_eta(eta_sa, wall_b ? eta_sa : eta_sb) * F);
+          as_d += (usa - usb) * (Vb * solid_pair_eta(eta_sa, wall_b ? eta_sa : g.eta_s[b]) * F);
         }
       }
-    };
-    if (list.index && g.pair) {
-      // The records carry the positions: one record load per candidate.
-      for_each_listed_record(grid, list, g.pair, xa, a, s * s, L, pair_terms);
-    } else {
-      for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
-                            [&](index_t b, const Vec<D, real>& r, real r2) { pair_terms(b, pair_state_of(p, g, b), r, r2); });
-    }
+    });
     drho = lane_sum(L, drho);
     dphi = lane_sum(L, dphi);
     G = lane_sum(L, G);

@@ -54,8 +54,7 @@ struct GranularVerletStep {
   /// Two-phase: the update also does the next evaluation's TwoPhaseState work for the mixture particle it updates
   /// (set_two_phase_state, from the values it stores), so that pass may be skipped unless the particles are re-sorted
   /// in between (GranularSolver::state_current_). A wall's state is left: its phi_s is 0 already, its record's
-  /// velocities do not change here (a moving wall's record gets its new position), and GranularWallsA rewrites its
-  /// density and pressure.
+  /// velocities do not change here, and GranularWallsA rewrites its density and pressure.
   bool write_state = false;
   GRANSPH_HD void operator()(index_t a) const {
     if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
@@ -64,12 +63,7 @@ struct GranularVerletStep {
       // Walls move only with their prescribed velocity (a gate being withdrawn); fixed walls have u = 0. Their
       // density and pressure are rewritten by GranularWallsA before anything reads them.
       const Vec<D, real> uw = p.vel[a];
-      if (norm2(uw) > real(0)) {
-        const Vec<D, real> xw = p.pos[a] + uw * dt;
-        p.pos[a] = xw;
-        // the record's position copy, read by the next evaluation's neighbour loops when its state pass is skipped
-        if (TwoPhase && write_state && g.pair) g.pair[a].x = xw;
-      }
+      if (norm2(uw) > real(0)) p.pos[a] = p.pos[a] + uw * dt;
       return;
     }
     const real span = euler ? dt : dt_prev + dt;
@@ -133,7 +127,7 @@ struct GranularVerletStep {
       p.vel_s[a] = us;
       p.solid_volume[a] = Phi;
       p.solid_carry[a] = scarry;
-      if (write_state) set_two_phase_state(p, g, m, a, x, rho_new, Phi, uf, us);
+      if (write_state) set_two_phase_state(p, g, m, a, rho_new, Phi, uf, us);
     }
     p.pos[a] = x;
     p.pos_carry[a] = pos_carry;

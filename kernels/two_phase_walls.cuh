@@ -29,34 +29,18 @@ struct GranularWallsA {
     const real s = W.support();
     real sw = 0, spw = 0;
     Vec<D, real> srw = Vec<D, real>::zero(), sufw = Vec<D, real>::zero(), susw = Vec<D, real>::zero();
-    // One mixture neighbour's terms, from its record or its fields (the same values, so the same sums).
-    auto terms = [&](real pb, real rho_fb, const Vec<D, real>& ufb, const Vec<D, real>& usb, const Vec<D, real>& r,
-                     real r2) {
-      const real w = W.W(sqrt(r2));
-      sw += w;
-      sufw += ufb * w;
-      if (TwoPhase) {
-        spw += pb * w;
-        srw += r * (rho_fb * w);
-        susw += usb * w;
-      }
-    };
-    if (TwoPhase && list.index && g.pair) {
-      // The records (current: the state pass or the leapfrog's update wrote them) carry the positions: one record
-      // load per candidate instead of the position, the type and four fields. A wall's row holds no walls; the
-      // flag is tested all the same (it is in the record).
-      for_each_listed_record(grid, list, g.pair, p.pos[a], a, s * s, L,
-                             [&](index_t, const PairState<D>& nb, const Vec<D, real>& r, real r2) {
-                               if (!nb.wall()) terms(nb.p, nb.rho_f, nb.uf, nb.us, r, r2);
-                             });
-    } else {
-      for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
-                            [&](index_t b, const Vec<D, real>& r, real r2) {
-                              if (p.type[b] == kWall) return;
-                              if (TwoPhase) terms(p.pressure[b], g.rho_f[b], p.vel[b], p.vel_s[b], r, r2);
-                              else terms(real(0), real(0), p.vel[b], p.vel[b], r, r2);
-                            });
-    }
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
+                       [&](index_t b, const Vec<D, real>& r, real r2) {
+                         if (p.type[b] == kWall) return;
+                         const real w = W.W(sqrt(r2));
+                         sw += w;
+                         sufw += p.vel[b] * w;
+                         if (TwoPhase) {
+                           spw += p.pressure[b] * w;
+                           srw += r * (g.rho_f[b] * w);
+                           susw += p.vel_s[b] * w;
+                         }
+                       });
     sw = lane_sum(L, sw);
     sufw = lane_sum(L, sufw);
     if (TwoPhase) {
@@ -110,34 +94,22 @@ struct GranularWallsB {
     const real s = W.support();
     real sw = 0, sp = 0;
     Vec<D, real> srw = Vec<D, real>::zero();
-    if (TwoPhase && list.index && g.pair && g.closure) {
-      // The records: the neighbour's phi_s, rho_f and position in one load, its p_s (the strain pass's
-      // ClosureRecord) only where it bears grains.
-      for_each_listed_record(grid, list, g.pair, p.pos[a], a, s * s, L,
-                             [&](index_t b, const PairState<D>& nb, const Vec<D, real>& r, real r2) {
-                               if (nb.wall() || !(nb.phi > m.phi_tiny)) return;
-                               const real w = nb.phi * W.W(sqrt(r2));
-                               sw += w;
-                               sp += w * (g.closure[b].p_s + (m.rho_s - nb.rho_f) * dot(m.gravity, r));
-                             });
-    } else {
-      for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
-                            [&](index_t b, const Vec<D, real>& r, real r2) {
-                              if (p.type[b] == kWall) return;
-                              const real phi = g.phi_s[b];
-                              if (!(phi > m.phi_tiny)) return;
-                              const real w0 = W.W(sqrt(r2));
-                              if (TwoPhase) {
-                                const real w = phi * w0;
-                                sw += w;
-                                sp += w * (g.p_s[b] + (m.rho_s - g.rho_f[b]) * dot(m.gravity, r));
-                              } else {
-                                sw += w0;
-                                sp += w0 * g.p_s[b];
-                                srw += r * (p.rho[b] * w0);
-                              }
-                            });
-    }
+    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
+                       [&](index_t b, const Vec<D, real>& r, real r2) {
+                         if (p.type[b] == kWall) return;
+                         const real phi = g.phi_s[b];
+                         if (!(phi > m.phi_tiny)) return;
+                         const real w0 = W.W(sqrt(r2));
+                         if (TwoPhase) {
+                           const real w = phi * w0;
+                           sw += w;
+                           sp += w * (g.p_s[b] + (m.rho_s - g.rho_f[b]) * dot(m.gravity, r));
+                         } else {
+                           sw += w0;
+                           sp += w0 * g.p_s[b];
+                           srw += r * (p.rho[b] * w0);
+                         }
+                       });
     sw = lane_sum(L, sw);
     sp = lane_sum(L, sp);
     if (!TwoPhase) srw = lane_sum(L, srw);

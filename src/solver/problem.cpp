@@ -74,10 +74,9 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
                "auto (on when walls are at most a quarter of the particles)",
                {"auto", "on", "off"});
   p.add_bool("gpu.pair_records", true,
-             "pack what the neighbour loops read of a neighbour (position, mass, density, pressure, velocity; "
-             "two-phase: also phi_s, rho_f and the solid velocity, and in a second record the strain pass's p_s and "
-             "viscosities) into records per particle, loaded whole (same results; also used on the CPU; see "
-             "docs/performance.md)");
+             "pack what the neighbour loops read of a neighbour (mass, density, pressure, velocity; two-phase: also "
+             "phi_s and the solid velocity) into one record per particle, loaded whole (same results; also used on "
+             "the CPU; see docs/performance.md)");
   p.add_string("sph.rebuild", "skin",
                "when to rebuild the neighbour lists: skin (displacement check) or always (every step)", {"skin", "always"});
   p.add_string("wall.model", "adami", "wall treatment: adami (dummy particles, Adami et al. 2012) or dynamic",

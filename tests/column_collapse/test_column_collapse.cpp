@@ -274,10 +274,9 @@ TEST(ColumnCollapse, LeapfrogPorePressureIsNotNoisierThanTheMidpointScheme) {
 }
 
 // The packed neighbour records (numerics.pair_records, kernels/pair_state.cuh) hold copies of the fields the strain
-// and rates passes read (positions included: the list loops test the distance from the record's copy; and the strain
-// pass's p_s and viscosities, ClosureRecord), so the run is the same to the bit with and without them: the loose
-// column with the contraction term, turbulence and walls, through neighbour rebuilds; with both integrators, and a
-// gate that starts to rise at step 50 (the leapfrog's update then writes the moving walls' record positions itself).
+// and rates passes read, so the run is the same to the bit with and without them: the loose column with the
+// contraction term, turbulence and walls, through neighbour rebuilds; with both integrators, and a gate that starts
+// to rise at step 50 (the walls' records change, and with the leapfrog the update writes the mixture's records).
 TEST(ColumnCollapse, PairRecordsGiveTheSameState) {
   for (const TimeIntegrator ti : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
     SCOPED_TRACE(ti == TimeIntegrator::verlet ? "verlet" : "midpoint");

@@ -91,45 +91,6 @@ GRANSPH_INLINE T dilatancy_factor(T phi_s, T gammaK, T phi_c, const FrictionalPa
   return cmath::exp(cmath::clamp_(dilatancy_exponent(phi_s, gammaK, phi_c, fp, rf), T(-80), T(80)));
 }
 
-/// The part of p_s^e (3.16) that does not depend on the critical fraction: p_s0^e and the exponent's factor
-/// Re(phi_s) gamma_* K. An iteration over phi_c(p_s) (solid_pressure) evaluates only at(), one exponential, instead
-/// of the two powers, the square root and the quotients of frictional_pressure every time; the same operations on
-/// the same values, so the same bits.
-template <class T>
-struct FrictionalPressureParts {
-  T p0;          ///< p_s^e where no dilatancy acts: p_s0^e, or 0 (no enduring contacts)
-  T rate;        ///< Re gamma_* K, when `dilates`
-  bool dilates;  ///< false: p_s^e = p0 whatever phi_c (below the shear-rate floor, or no contacts)
-  /// p_s^e at the critical fraction phi_c (phi_s as given to frictional_pressure_parts).
-  GRANSPH_INLINE T at(T phi_s, T phi_c) const {
-    if (!dilates) return p0;
-    return p0 * cmath::exp(cmath::clamp_(rate * (phi_s - phi_c), T(-80), T(80)));
-  }
-};
-
-/// The phi_c-independent parts of frictional_pressure (see FrictionalPressureParts).
-template <class T>
-GRANSPH_INLINE FrictionalPressureParts<T> frictional_pressure_parts(T phi_s, T gammadot, T rho_s, T d_s,
-                                                                   const FrictionalParams<T>& fp,
-                                                                   const DilatancyParams<T>& d) {
-  FrictionalPressureParts<T> f{static_frictional_pressure(phi_s, fp), T(0), false};
-  if (!(f.p0 > T(0))) {
-    f.p0 = T(0);
-    return f;
-  }
-  if (!(gammadot > d.gammadot_floor)) return f;
-  if (!(phi_s > fp.phi_lo)) {  // (not reached: p_s0^e > 0 implies phi_s > phi_*) dilatancy_factor's 0
-    f.p0 = T(0);
-    return f;
-  }
-  const T gammaK = strain_times_K(rearrangement_number_Id(gammadot, f.p0, rho_s, d_s), d);
-  const T Re = (d.ratio_form == DilatancyRatioForm::FromStatic) ? dilatancy_ratio_eq35(phi_s, fp)
-                                                                 : dilatancy_ratio_eq310(phi_s, fp);
-  f.rate = Re * gammaK;  // dilatancy_exponent's Re * gammaK * (phi_s - phi_c), evaluated left to right
-  f.dilates = true;
-  return f;
-}
-
 /// Frictional solid pressure with dilatation/contraction, eq (3.16) [RECONSTRUCTED, high]:
 ///   p_s^e = p_s0^e(phi_s) exp[ chi (c1K) I_d^c2 phi_s (phi_s - phi_c) / (phi_s - phi_*) ],  0 for phi_s <= phi_*.
 /// @param gammadot 2||S_s|| [1/s]; @param phi_c the critical fraction (see critical_fraction()).
@@ -137,7 +98,11 @@ GRANSPH_INLINE FrictionalPressureParts<T> frictional_pressure_parts(T phi_s, T g
 template <class T>
 GRANSPH_INLINE T frictional_pressure(T phi_s, T gammadot, T phi_c, T rho_s, T d_s, const FrictionalParams<T>& fp,
                                      const DilatancyParams<T>& d) {
-  return frictional_pressure_parts(phi_s, gammadot, rho_s, d_s, fp, d).at(phi_s, phi_c);
+  const T p0 = static_frictional_pressure(phi_s, fp);
+  if (!(p0 > T(0))) return T(0);
+  if (!(gammadot > d.gammadot_floor)) return p0;
+  const T Id = rearrangement_number_Id(gammadot, p0, rho_s, d_s);
+  return p0 * dilatancy_factor(phi_s, strain_times_K(Id, d), phi_c, fp, d.ratio_form);
 }
 
 }  // namespace closures

@@ -45,13 +45,11 @@ GRANSPH_INLINE SolidPressureState<T> solid_pressure(T phi_s, T gammadot, T eta_f
   s.p_s0 = static_frictional_pressure(phi_s, fp);
   s.p_c = collisional_pressure(phi_s, gammadot, eta_f, rho_s, d_s, cp);
   T p = s.p_s0 + s.p_c;
-  // p_s0^e, I_d and the dilatancy ratio do not depend on p_s: computed once, not at every iteration
-  const FrictionalPressureParts<T> fr = frictional_pressure_parts(phi_s, gammadot, rho_s, d_s, fp, dp);
   s.iterations = 0;
   for (int it = 0;; ++it) {
     s.Kc = combined_number(gammadot, p, eta_f, rho_s, d_s, cp.c4, p_floor);
     s.phi_c = phic_from_K ? critical_fraction(s.Kc, dp.phi_c0) : dp.phi_c0;
-    s.p_e = fr.at(phi_s, s.phi_c);
+    s.p_e = frictional_pressure(phi_s, gammadot, s.phi_c, rho_s, d_s, fp, dp);
     const T pn = s.p_e + s.p_c;
     if (it >= max_iter || !phic_from_K || cmath::fabs(pn - p) <= rtol * cmath::max_(pn, p_floor)) {
       p = pn;

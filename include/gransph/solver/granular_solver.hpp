@@ -99,10 +99,7 @@ class GranularSolver {
       }
       acc_s_.resize(n_);
       vel_s_ghost_.resize(n_);
-      if (num_.pair_records) {
-        pair_.resize(n_);     // filled by every state pass before it is read
-        closure_.resize(n_);  // filled by every strain pass before the rates pass reads it
-      }
+      if (num_.pair_records) pair_.resize(n_);  // filled by every state pass before it is read
       fill(acc_s_, Vec<D, real>::zero());
       fill(vel_s_ghost_, Vec<D, real>::zero());
       if (m_.implicit_viscosity || m_.implicit_fluid_viscosity) {  // CG work vectors, only when used
@@ -574,7 +571,7 @@ class GranularSolver {
     return kernels::GranularView<D>{phi_s_.data(),  rho_f_.data(),    p_s_.data(),    eta_f_.data(),
                                     eta_s_.data(),  gammadot_.data(), sound2_.data(), nu_dt_.data(),
                                     acc_s_.data(),  vel_s_ghost_.data(), dsolid_.data(),
-                                    pair_.data(),   closure_.data()};
+                                    pair_.data()};
   }
   void rebuild_neighbours() {
     profile::Scope prof("stage:neighbours");
@@ -788,7 +785,6 @@ class GranularSolver {
   DeviceBuffer<real> phi_s_, rho_f_, p_s_, eta_f_, eta_s_, gammadot_, sound2_, nu_dt_, dsolid_;
   DeviceBuffer<Vec<D, real>> acc_s_, vel_s_ghost_;
   DeviceBuffer<kernels::PairState<D>> pair_;  // two-phase with numerics.pair_records: the neighbour loops' records
-  DeviceBuffer<kernels::ClosureRecord> closure_;  // ... and the strain pass's results for the rates pass
   DeviceBuffer<Vec<D, real>> cg_rhs_, cg_res_, cg_dir_, cg_adir_;  // implicit solid viscosity only
   DeviceBuffer<real> cg_diag_;
   DeviceBuffer<real> drag_beta_;  // the corrector's drag coefficient, left to the solid solve (implicit_drag_coupling)
