@@ -9,8 +9,12 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 NVCC="${NVCC:-$(command -v nvcc || echo /usr/local/cuda/bin/nvcc)}"
 [ -x "$NVCC" ] || { echo "kernel-resources: nvcc not found" >&2; exit 2; }
-gen="${GENERATED:-$(dirname "$(ls -d "$root"/build*/generated/gransph 2>/dev/null | head -1)" 2>/dev/null)}"
-[ -d "$gen" ] || { echo "kernel-resources: no generated headers (configure a build first, or set GENERATED)" >&2; exit 2; }
+gen="${GENERATED:-}"
+if [ -z "$gen" ]; then
+  found=$(ls -d "$root"/build*/generated/gransph 2>/dev/null | head -1)
+  [ -n "$found" ] && gen=$(dirname "$found")
+fi
+[ -n "$gen" ] && [ -d "$gen/gransph" ] || { echo "kernel-resources: no generated headers (configure a build first, or set GENERATED)" >&2; exit 2; }
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 "$NVCC" -O3 -DNDEBUG -DGRANSPH_BACKEND_CUDA=1 -DGRANSPH_CUDA_MIN_BLOCKS=0 -std=c++17 --expt-relaxed-constexpr \

@@ -33,15 +33,9 @@ void instantiate_kernels(kernels::FluidRates<D> fr, kernels::EosPressure<D> eos,
   parallel_for("two_phase_state", 1, state);
 }
 
-template void instantiate_kernels<2>(kernels::FluidRates<2>, kernels::EosPressure<2>, kernels::AdamiWallState<2>,
-                                     kernels::VerletStep<2>, kernels::GranularStrain<2, true, true, true>,
-                                     kernels::GranularRates<2, true, true>, kernels::GranularWallsA<2, true>,
-                                     kernels::GranularWallsB<2, true>, kernels::GranularVerletStep<2, true>,
-                                     kernels::TwoPhaseState<2>);
-template void instantiate_kernels<3>(kernels::FluidRates<3>, kernels::EosPressure<3>, kernels::AdamiWallState<3>,
-                                     kernels::VerletStep<3>, kernels::GranularStrain<3, true, true, true>,
-                                     kernels::GranularRates<3, true, true>, kernels::GranularWallsA<3, true>,
-                                     kernels::GranularWallsB<3, true>, kernels::GranularVerletStep<3, true>,
-                                     kernels::TwoPhaseState<3>);
+// Taking the specialisations' addresses instantiates them, and with them their kernels (the functors hold kernel
+// objects without a default constructor, so they are parameters rather than built here).
+[[maybe_unused]] auto* const kernels_2d = &instantiate_kernels<2>;
+[[maybe_unused]] auto* const kernels_3d = &instantiate_kernels<3>;
 
 }  // namespace gransph
