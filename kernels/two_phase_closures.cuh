@@ -120,9 +120,81 @@ struct TwoPhaseState {
   }
 };
 
+/// Adds the pair term du (x) gw of a velocity gradient sum_b V_b (u_b - u_a) (x) grad_a W_ab (du = V_b (u_b - u_a)):
+/// shared by the strain pass and, with time.lagged_strain, the rates pass, which then sum the same terms in the same
+/// order.
+template <int D>
+GRANSPH_INLINE void add_gradient_term(Mat<D, real>& grad, const Vec<D, real>& du, const Vec<D, real>& gw) {
+  for (int i = 0; i < D; ++i)
+    for (int j = 0; j < D; ++j) grad(i, j) += du[i] * gw[j];
+}
+
+/// The closures of mixture particle a that depend on its strain rates: from ||S_s|| (`normS`) and, two-phase with
+/// turbulence, ||S_f|| (`normSf`), with the particle's phi_s, rho_f and rho~: gammadot = 2 ||S_s||, p_s (3.16)+(3.17),
+/// mu(I_m) (3.19), nu_s (2.5), the damped Smagorinsky viscosities (5.13), and the dt limit's diffusivity and solid
+/// wave speed. Called by the strain pass with the norms it has just summed, and with time.lagged_strain by
+/// GranularLaggedClosures with the norms of the last step's rates pass.
+template <int D, bool TwoPhase, bool Turbulence, bool Dilatancy>
+GRANSPH_INLINE void set_strain_closures(const ParticleView<D>& p, const GranularView<D>& g, const GranularModel<D>& m,
+                                        index_t a, real normS, real normSf) {
+  const real phi = g.phi_s[a];
+  const real gd = real(2) * normS;
+  g.gammadot[a] = gd;
+  const real eta_fluid = TwoPhase ? g.rho_f[a] * m.nu_f : real(0);  // rho_f nu_f, in (3.17)-(3.18)
+  real ps = 0, mu = 0;
+  if (phi > m.phi_tiny) {
+    if constexpr (Dilatancy) {
+      const auto st = closures::solid_pressure(phi, gd, eta_fluid, m.rho_s, m.d_s, m.frictional, m.dilatancy,
+                                               m.collisional, m.dilatancy.c1K > real(0), m.pressure_iterations,
+                                               real(1e-6));
+      ps = st.p_s;
+      mu = closures::friction_coefficient(st.Kc, m.friction);
+    } else {
+      // Scenes compiled without dilatancy: p_s^e = p_s0^e, no phi_c(I_m) iteration.
+      ps = closures::static_frictional_pressure(phi, m.frictional) +
+           closures::collisional_pressure(phi, gd, eta_fluid, m.rho_s, m.d_s, m.collisional);
+      mu = closures::friction_coefficient(
+          closures::combined_number(gd, ps, eta_fluid, m.rho_s, m.d_s, m.collisional.c4), m.friction);
+    }
+  }
+  g.p_s[a] = ps;
+  real nu_s = closures::frictional_viscosity(mu, ps, m.rho_s, normS, m.visc);
+  if (TwoPhase && Turbulence) {
+    nu_s += closures::smagorinsky_viscosity(normS, phi, m.smagorinsky);
+    const real nu_t = closures::smagorinsky_viscosity(normSf, phi, m.smagorinsky);
+    g.eta_f[a] = p.rho[a] * (m.nu_f + nu_t);
+  } else if (TwoPhase) {
+    g.eta_f[a] = p.rho[a] * m.nu_f;
+  }
+  g.eta_s[a] = m.rho_s * nu_s;
+  // p_s depends on the shear rate (collisional part (3.17), and the dilatancy factor of (3.16) through I_d^c2), so
+  // it acts like a viscosity |dp_s/dgammadot| / rho_s, which the explicit step must resolve. The dilatancy factor's
+  // tangent slope (by a finite difference) counts only with m.dilatancy_in_dt: it diverges as gammadot^(c2-1) just
+  // above the dilatancy floor (~1 m^2/s in the dense column) without governing stability (docs/numerics.md). The
+  // collisional slope counts unless m.collisional_in_dt is off.
+  real dps = 0;
+  if (phi > m.phi_tiny) {
+    if (m.collisional_in_dt) {
+      const real pack = closures::collisional_packing_factor(phi, m.collisional);
+      dps = pack * (eta_fluid + real(2) * m.collisional.c4 * m.rho_s * m.d_s * m.d_s * gd);
+    }
+    if constexpr (Dilatancy) {
+      if (m.dilatancy_in_dt && m.dilatancy.c1K > real(0) && gd > m.dilatancy.gammadot_floor) {
+        const real dg = real(0.01) * gd;
+        const auto s1 = closures::solid_pressure(phi, gd + dg, eta_fluid, m.rho_s, m.d_s, m.frictional, m.dilatancy,
+                                                 m.collisional, true, m.pressure_iterations, real(1e-6));
+        const real slope = fabs(s1.p_s - ps) / dg;
+        if (slope > dps) dps = slope;
+      }
+    }
+  }
+  // The implicit solid viscosity (two-phase) is unconditionally stable: only the shear-pressure term limits dt.
+  g.nu_dt[a] = (TwoPhase && m.implicit_viscosity ? real(0) : nu_s) + dps / m.rho_s;
+  g.sound2[a] = phi * closures::static_frictional_pressure_derivative(phi, m.frictional) / m.rho_s;
+}
+
 /// Pass 2: velocity gradients grad u = sum_b V_b (u_b - u_a) (x) grad_a W_ab of both phases (walls enter with their
-/// no-slip ghost velocities), then p_s (3.16)+(3.17), mu(I_m) (3.19), nu_s (2.5) and the damped Smagorinsky
-/// viscosities (5.13).
+/// no-slip ghost velocities), then the closures that depend on them (set_strain_closures).
 template <int D, bool TwoPhase, bool Turbulence, bool Dilatancy>
 struct GranularStrain {
   ParticleView<D> p;
@@ -136,10 +208,12 @@ struct GranularStrain {
   /// same sums and writes the same values.
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
-    if (p.type[a] == kWall) return;
+    if (p.type[a] == kWall) {  // no strain rate of its own; 0 rather than what a re-sort left here (frames show it)
+      g.gammadot[a] = 0;
+      return;
+    }
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
-    const Vec<D, real> xa = p.pos[a];
     // Two-phase: vel is the fluid velocity and vel_s the solid one; dry: vel is the grain velocity.
     const Vec<D, real> usa = TwoPhase ? p.vel_s[a] : p.vel[a];
     const Vec<D, real> ufa = p.vel[a];
@@ -166,74 +240,33 @@ struct GranularStrain {
       const Vec<D, real> gw = r * W.F(sqrt(r2));
       // The grain strain rate is measured between grain-bearing particles (and walls): a grain-free neighbour's
       // "solid velocity" is the fluid's, and counting it would load the bed surface with the fluid's shear.
-      if (!TwoPhase || wall_b || phib > m.phi_tiny) {
-        const Vec<D, real> dus = (usb - usa) * Vb;
-        for (int i = 0; i < D; ++i)
-          for (int j = 0; j < D; ++j) gs(i, j) += dus[i] * gw[j];
-      }
-      if (TwoPhase && Turbulence) {
-        const Vec<D, real> duf = (ufb - ufa) * Vb;
-        for (int i = 0; i < D; ++i)
-          for (int j = 0; j < D; ++j) gf(i, j) += duf[i] * gw[j];
-      }
+      if (!TwoPhase || wall_b || phib > m.phi_tiny) add_gradient_term<D>(gs, (usb - usa) * Vb, gw);
+      if (TwoPhase && Turbulence) add_gradient_term<D>(gf, (ufb - ufa) * Vb, gw);
     });
     gs = lane_sum(L, gs);
     if (TwoPhase && Turbulence) gf = lane_sum(L, gf);
-    const real phi = g.phi_s[a];
-    const real normS = strain_rate_norm<D>(gs);
-    const real gd = real(2) * normS;
-    g.gammadot[a] = gd;
-    const real eta_fluid = TwoPhase ? g.rho_f[a] * m.nu_f : real(0);  // rho_f nu_f, in (3.17)-(3.18)
-    real ps = 0, mu = 0;
-    if (phi > m.phi_tiny) {
-      if constexpr (Dilatancy) {
-        const auto st = closures::solid_pressure(phi, gd, eta_fluid, m.rho_s, m.d_s, m.frictional, m.dilatancy,
-                                                 m.collisional, m.dilatancy.c1K > real(0), m.pressure_iterations,
-                                                 real(1e-6));
-        ps = st.p_s;
-        mu = closures::friction_coefficient(st.Kc, m.friction);
-      } else {
-        // Scenes compiled without dilatancy: p_s^e = p_s0^e, no phi_c(I_m) iteration.
-        ps = closures::static_frictional_pressure(phi, m.frictional) +
-             closures::collisional_pressure(phi, gd, eta_fluid, m.rho_s, m.d_s, m.collisional);
-        mu = closures::friction_coefficient(
-            closures::combined_number(gd, ps, eta_fluid, m.rho_s, m.d_s, m.collisional.c4), m.friction);
-      }
+    const real normSf = TwoPhase && Turbulence ? strain_rate_norm<D>(gf) : real(0);
+    set_strain_closures<D, TwoPhase, Turbulence, Dilatancy>(p, g, m, a, strain_rate_norm<D>(gs), normSf);
+  }
+};
+
+/// time.lagged_strain: the closures of set_strain_closures from the strain-rate norms that the last step's rates pass
+/// summed (GranularRates with kStrain; docs/numerics.md, "The lagged strain rate"), in place of the strain pass and
+/// its neighbour walk. Per particle, no neighbours; walls are skipped as by the strain pass.
+template <int D, bool TwoPhase, bool Turbulence, bool Dilatancy>
+struct GranularLaggedClosures {
+  ParticleView<D> p;
+  GranularView<D> g;
+  GranularModel<D> m;
+  const real* strain_s;  ///< ||S_s|| (dry: of the grains) of the last rates pass
+  const real* strain_f;  ///< ||S_f|| of the last rates pass (two-phase with turbulence; else unused)
+  GRANSPH_HD void operator()(index_t a) const {
+    if (p.type[a] == static_cast<std::uint8_t>(ParticleType::wall)) {  // as GranularStrain
+      g.gammadot[a] = 0;
+      return;
     }
-    g.p_s[a] = ps;
-    real nu_s = closures::frictional_viscosity(mu, ps, m.rho_s, normS, m.visc);
-    if (TwoPhase && Turbulence) {
-      nu_s += closures::smagorinsky_viscosity(normS, phi, m.smagorinsky);
-      const real nu_t = closures::smagorinsky_viscosity(strain_rate_norm<D>(gf), phi, m.smagorinsky);
-      g.eta_f[a] = p.rho[a] * (m.nu_f + nu_t);
-    } else if (TwoPhase) {
-      g.eta_f[a] = p.rho[a] * m.nu_f;
-    }
-    g.eta_s[a] = m.rho_s * nu_s;
-    // p_s depends on the shear rate (collisional part (3.17), and the dilatancy factor of (3.16) through I_d^c2), so
-    // it acts like a viscosity |dp_s/dgammadot| / rho_s, which the explicit step must resolve. The dilatancy factor's
-    // tangent slope (by a finite difference) counts only with m.dilatancy_in_dt: it diverges as gammadot^(c2-1) just
-    // above the dilatancy floor (~1 m^2/s in the dense column) without governing stability (docs/numerics.md). The
-    // collisional slope counts unless m.collisional_in_dt is off.
-    real dps = 0;
-    if (phi > m.phi_tiny) {
-      if (m.collisional_in_dt) {
-        const real pack = closures::collisional_packing_factor(phi, m.collisional);
-        dps = pack * (eta_fluid + real(2) * m.collisional.c4 * m.rho_s * m.d_s * m.d_s * gd);
-      }
-      if constexpr (Dilatancy) {
-        if (m.dilatancy_in_dt && m.dilatancy.c1K > real(0) && gd > m.dilatancy.gammadot_floor) {
-          const real dg = real(0.01) * gd;
-          const auto s1 = closures::solid_pressure(phi, gd + dg, eta_fluid, m.rho_s, m.d_s, m.frictional, m.dilatancy,
-                                                   m.collisional, true, m.pressure_iterations, real(1e-6));
-          const real slope = fabs(s1.p_s - ps) / dg;
-          if (slope > dps) dps = slope;
-        }
-      }
-    }
-    // The implicit solid viscosity (two-phase) is unconditionally stable: only the shear-pressure term limits dt.
-    g.nu_dt[a] = (TwoPhase && m.implicit_viscosity ? real(0) : nu_s) + dps / m.rho_s;
-    g.sound2[a] = phi * closures::static_frictional_pressure_derivative(phi, m.frictional) / m.rho_s;
+    const real normSf = TwoPhase && Turbulence ? strain_f[a] : real(0);
+    set_strain_closures<D, TwoPhase, Turbulence, Dilatancy>(p, g, m, a, strain_s[a], normSf);
   }
 };
 

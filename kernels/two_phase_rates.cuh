@@ -22,8 +22,15 @@ namespace gransph::kernels {
 /// viscous sums, delta-SPH; dry: the viscous and artificial viscosity) go to acc_diss/acc_s_diss/drho_diss and
 /// acc/acc_s/drho keep the conservative rest; without it everything is summed in the same order as always (the same
 /// bits).
-template <int D, bool TwoPhase, bool kSplit = false>
+/// With kStrain (time.lagged_strain, leapfrog only) the pass also sums the strain pass's velocity gradients over the
+/// same walk, with the same terms in the same order (add_gradient_term), and writes their norms ||S_s|| (kStrain >= 1)
+/// and ||S_f|| (kStrain = 2: two-phase with turbulence) to strain_s/strain_f, for the next step's closures
+/// (GranularLaggedClosures): the strain pass's walk is then not needed after the first step.
+template <int D, bool TwoPhase, bool kSplit = false, int kStrain = 0>
 struct GranularRates {
+  static_assert(kStrain >= 0 && kStrain <= 2, "kStrain: 0 (none), 1 (the solid's strain rate), 2 (and the fluid's)");
+  static_assert(kStrain == 0 || kSplit, "the lagged strain rate (kStrain) is for the leapfrog's rates pass (kSplit)");
+  static_assert(kStrain < 2 || TwoPhase, "the fluid's strain rate (kStrain = 2) needs a two-phase scene");
   ParticleView<D> p;
   GranularView<D> g;
   CellGrid<D, real> grid;
@@ -35,6 +42,8 @@ struct GranularRates {
   Vec<D, real>* acc_diss = nullptr;    ///< kSplit: the fluid's (dry: the grains') dissipative acceleration
   Vec<D, real>* acc_s_diss = nullptr;  ///< kSplit, two-phase: the solid's dissipative acceleration
   real* drho_diss = nullptr;           ///< kSplit: the dissipative density rate (delta-SPH)
+  real* strain_s = nullptr;            ///< kStrain: ||S_s|| (dry: of the grains) at this evaluation's state
+  real* strain_f = nullptr;            ///< kStrain = 2: ||S_f||
 
   /// A team of lanes (lanes.hpp) shares the neighbour sums of particle a.
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
@@ -77,6 +86,7 @@ struct GranularRates {
     real& drho_d = kSplit ? drho_split : drho;
     Vec<D, real>& af_d = kSplit ? af_split : af;
     Vec<D, real>& as_d = kSplit ? as_split : as;
+    [[maybe_unused]] Mat<D, real> gs = Mat<D, real>::zero(), gf = Mat<D, real>::zero();  // kStrain
     for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
       const PairState<D> nb = pair_state_of(p, g, b);  // one record per neighbour (pair_state.cuh)
@@ -98,6 +108,11 @@ struct GranularRates {
         }
         const Vec<D, real> qb = (nb.us - ufb) * nb.phi;
         dphi += solid_pair_flux(Va * Vb * dot(qa + qb, gw), phia, nb.phi, m.phi_donor);
+      }
+      if constexpr (kStrain > 0) {  // the strain pass's sums (GranularStrain), for the next step's closures
+        const Vec<D, real> usb = wall_b ? g.vel_s_ghost[b] : nb.us;
+        if (wall_b || nb.phi > m.phi_tiny) add_gradient_term<D>(gs, (usb - usa) * Vb, gw);
+        if constexpr (kStrain > 1) add_gradient_term<D>(gf, (ufb_v - ufa) * Vb, gw);
       }
       if (solid_a) {
         const Vec<D, real> usb = wall_b ? g.vel_s_ghost[b] : nb.us;
@@ -123,6 +138,14 @@ struct GranularRates {
     g.dsolid[a] = dphi;
     p.acc[a] = af;
     g.acc_s[a] = as;
+    if constexpr (kStrain > 0) {
+      gs = lane_sum(L, gs);
+      strain_s[a] = strain_rate_norm<D>(gs);
+      if constexpr (kStrain > 1) {
+        gf = lane_sum(L, gf);
+        strain_f[a] = strain_rate_norm<D>(gf);
+      }
+    }
     if constexpr (kSplit) {
       drho_diss[a] = lane_sum(L, drho_split);
       const Vec<D, real> dfa = lane_sum(L, af_split);
@@ -148,6 +171,7 @@ struct GranularRates {
     Vec<D, real> acc = Vec<D, real>::zero();
     [[maybe_unused]] Vec<D, real> acc_split = Vec<D, real>::zero();
     Vec<D, real>& acc_d = kSplit ? acc_split : acc;
+    [[maybe_unused]] Mat<D, real> gs = Mat<D, real>::zero();  // kStrain
     const real c_ref = m.eos.c0;
     for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L, [&](index_t b, const Vec<D, real>& r, real r2) {
       if (b == a) return;
@@ -160,6 +184,7 @@ struct GranularRates {
       const Vec<D, real> ub = wall_b ? p.vel_ghost[b] : p.vel[b];
       const real eta_b = wall_b ? eta_a : g.phi_s[b] * g.eta_s[b];
       const Vec<D, real> uab = ua - ub;
+      if constexpr (kStrain > 0) add_gradient_term<D>(gs, (ub - ua) * (mb / rb), gw);  // as GranularStrain
       acc_d += uab * (mb * (eta_a + eta_b) * F / (ra * rb));
       if (alpha_av > real(0)) {
         const real vr = dot(uab, r);
@@ -177,6 +202,7 @@ struct GranularRates {
       drho_diss[a] = 0;
       acc_diss[a] = lane_sum(L, acc_split);
     }
+    if constexpr (kStrain > 0) strain_s[a] = strain_rate_norm<D>(lane_sum(L, gs));
   }
 };
 

@@ -41,8 +41,12 @@ struct GranularLeapfrogView {
 /// The per-particle update of one leapfrog (or, with `euler`, forward Euler) step of a granular scene: the rates pass
 /// (GranularRates with kSplit) wrote C^n into acc/acc_s/drho/dsolid and D^n into the view's acc_diss/acc_s_diss/
 /// drho_diss; level n - 1 and D^{n-1} are in the view and are advanced to level n here.
-template <int D, bool TwoPhase>
+/// kLagged (time.lagged_strain, two-phase): with write_state the update also evaluates the next evaluation's closures
+/// (set_strain_closures, compiled with Turbulence and Dilatancy) from the strain rates this step's rates pass summed
+/// (strain_s/strain_f), so that evaluation skips GranularLaggedClosures too: the same operations on the same values.
+template <int D, bool TwoPhase, bool kLagged = false, bool Turbulence = false, bool Dilatancy = false>
 struct GranularVerletStep {
+  static_assert(!kLagged || TwoPhase, "the closures in the update (kLagged) need the two-phase state it writes");
   ParticleView<D> p;
   GranularView<D> g;
   GranularLeapfrogView<D> l;
@@ -56,6 +60,8 @@ struct GranularVerletStep {
   /// in between (GranularSolver::state_current_). A wall's state is left: its phi_s is 0 already, its record's
   /// velocities do not change here, and GranularWallsA rewrites its density and pressure.
   bool write_state = false;
+  const real* strain_s = nullptr;  ///< kLagged: ||S_s|| of this step's rates pass
+  const real* strain_f = nullptr;  ///< kLagged with Turbulence: ||S_f||
   GRANSPH_HD void operator()(index_t a) const {
     if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
     const real dt = step.value();
@@ -134,6 +140,11 @@ struct GranularVerletStep {
     p.vel[a] = uf;
     p.rho[a] = rho_new;
     p.rho_carry[a] = carry;
+    // last: the closures read the stored phi_s, rho_f and rho~ of level n + 1
+    if constexpr (kLagged)
+      if (write_state)
+        set_strain_closures<D, TwoPhase, Turbulence, Dilatancy>(p, g, m, a, strain_s[a],
+                                                                Turbulence ? strain_f[a] : real(0));
   }
 };
 

@@ -34,9 +34,9 @@ for line in open(sys.argv[1]):
         continue
     r = re.search(r"Used (\d+) registers", line)
     if r and name:
-        k = re.search(r"kernels\d+(\w+?)ILi(\d)E((?:Lb\dE)*)", name)
+        k = re.search(r"kernels\d+(\w+?)ILi(\d)E((?:L[bi]\d+E)*)", name)
         if k:
-            flags = "".join(re.findall(r"Lb(\d)E", k.group(3)))
+            flags = "".join(re.findall(r"L[bi](\d+)E", k.group(3)))
             over = stack > int(sys.argv[2]) or spill > 0
             bad += over
             print(f"{k.group(1):20s} {k.group(2)}D {flags:4s} registers {r.group(1):>3s}  stack {stack:>4d} B"

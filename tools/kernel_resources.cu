@@ -20,7 +20,9 @@ void instantiate_kernels(kernels::FluidRates<D> fr, kernels::EosPressure<D> eos,
                          kernels::VerletStep<D> vs, kernels::GranularStrain<D, true, true, true> strain,
                          kernels::GranularRates<D, true, true> rates, kernels::GranularWallsA<D, true> wa,
                          kernels::GranularWallsB<D, true> wb, kernels::GranularVerletStep<D, true> gv,
-                         kernels::TwoPhaseState<D> state) {
+                         kernels::TwoPhaseState<D> state, kernels::GranularRates<D, true, true, 2> rates_strain,
+                         kernels::GranularLaggedClosures<D, true, true, true> lagged,
+                         kernels::GranularVerletStep<D, true, true, true, true> gv_closures) {
   parallel_for_lanes("fluid_rates", 1, 1, fr);
   parallel_for("eos_pressure", 1, eos);
   parallel_for_lanes("adami_wall_state", 1, 1, adami);
@@ -31,6 +33,9 @@ void instantiate_kernels(kernels::FluidRates<D> fr, kernels::EosPressure<D> eos,
   parallel_for_lanes("granular_walls_b", 1, 1, wb);
   parallel_for("granular_verlet", 1, gv);
   parallel_for("two_phase_state", 1, state);
+  parallel_for_lanes("granular_rates_strain", 1, 1, rates_strain);  // time.lagged_strain's rates pass
+  parallel_for("granular_lagged_closures", 1, lagged);
+  parallel_for("granular_verlet_closures", 1, gv_closures);  // time.lagged_strain's update
 }
 
 // Taking the specialisations' addresses instantiates them, and with them their kernels (the functors hold kernel

@@ -28,6 +28,7 @@ set(GRANSPH_CLI_CASES
     no_duplicate_final_frame
     collapse_resume
     collapse_resume_verlet
+    collapse_resume_lagged_strain
     resume_vtp
     spheric_smoke)
 

@@ -587,6 +587,13 @@ class CliCase(unittest.TestCase):
         the resumed run continues the leapfrog mid-chain, bit-identical to the uninterrupted one."""
         self.expect_collapse_resume(["--time.integrator", "verlet", "--time.verlet_euler_interval", "40"])
 
+    def test_collapse_resume_lagged_strain(self):
+        """The leapfrog with time.lagged_strain: the checkpoint also keeps the last rates pass's strain rates, which
+        the next step's closures take, so the resumed run (mid-chain, as above) is bit-identical to the uninterrupted
+        one; without them the resumed step would run the strain pass at the new level and differ."""
+        self.expect_collapse_resume(["--time.integrator", "verlet", "--time.verlet_euler_interval", "40",
+                                     "--time.lagged_strain", "true"])
+
     def expect_collapse_resume(self, extra):
         if h5py is None:
             raise unittest.SkipTest("h5py")

@@ -316,6 +316,131 @@ TEST(ColumnCollapse, LeapfrogStateWrittenByTheUpdateGivesTheSameState) {
   expect_same_with_rising_gate(a, b, built, "state written by the update");
 }
 
+/// Values of `v` (in the order of the snapshot `h`) put in the order of the particle ids; `mixture_only`: the walls'
+/// set to 0 (the viscosities are not defined there: no pass writes them, and a re-sort leaves other values behind).
+static std::vector<real> in_id_order(const HostParticles<2>& h, const std::vector<real>& v, bool mixture_only = false) {
+  std::vector<real> r(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    r[h.id[i]] = mixture_only && h.type[i] == static_cast<std::uint8_t>(ParticleType::wall) ? real(0) : v[i];
+  return r;
+}
+
+// time.lagged_strain: the rates pass sums the strain pass's velocity gradients over its own walk (the same terms in
+// the same order), and the closures then come from those sums. At one state of a moving column (200 leapfrog steps
+// with the option, the cell lists rebuilt at every step so that a solver made from the snapshot walks the same
+// neighbours in the same order), the closures taken from the rates pass's sums (refresh, lag, refresh) equal the strain
+// pass's (a solver without the option, refresh) to the bit: shear rate, solid pressure, both viscosities (the fluid's
+// carries the Smagorinsky part of the fluid's strain rate; mixture particles: walls have none), and the dt that follows.
+TEST(ColumnCollapse, LaggedStrainClosuresEqualTheStrainPass) {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  auto built = build_column_collapse(c);
+  ASSERT_GT(built.scene.model.smagorinsky.Cs, 0);
+  Numerics lag;
+  lag.integrator = TimeIntegrator::verlet;
+  lag.lagged_strain = true;
+  lag.rebuild_every_step = true;
+  Solver a(built.scene.particles, built.scene.domain, built.scene.model, lag);
+  EXPECT_FALSE(a.lagged_strain_ready());
+  for (int k = 0; k < 200; ++k) a.step();
+  EXPECT_TRUE(a.lagged_strain_ready());
+  Numerics plain = lag;
+  plain.lagged_strain = false;
+  Solver b(a.snapshot(), built.scene.domain, built.scene.model, plain);
+  b.refresh();
+  a.refresh();  // the rates pass sums the strain rates of this state ...
+  a.lag_strain_of_last_evaluation();
+  a.refresh();  // ... and the closures take them
+  const auto ha = a.snapshot(), hb = b.snapshot();
+  ASSERT_EQ(ha.size(), hb.size());
+  EXPECT_TRUE(same_bits(in_id_order(ha, a.shear_rate()), in_id_order(hb, b.shear_rate())));
+  EXPECT_TRUE(same_bits(in_id_order(ha, a.solid_pressure()), in_id_order(hb, b.solid_pressure())));
+  EXPECT_TRUE(same_bits(in_id_order(ha, a.solid_viscosity(), true), in_id_order(hb, b.solid_viscosity(), true)));
+  EXPECT_TRUE(same_bits(in_id_order(ha, a.fluid_viscosity(), true), in_id_order(hb, b.fluid_viscosity(), true)));
+  // a column in motion: sheared, with a solid pressure
+  const auto gd = a.shear_rate();
+  EXPECT_GT(*std::max_element(gd.begin(), gd.end()), real(1));
+  const auto ls = a.lagged_solid_strain_rate(), lf = a.lagged_fluid_strain_rate();
+  ASSERT_EQ(ls.size(), ha.size());
+  ASSERT_EQ(lf.size(), ha.size());
+  EXPECT_GT(*std::max_element(lf.begin(), lf.end()), real(1));
+  for (std::size_t i = 0; i < ha.size(); ++i)
+    if (ha.type[i] == static_cast<std::uint8_t>(ParticleType::fluid)) ASSERT_EQ(real(2) * ls[i], gd[i]) << i;
+  a.step();
+  b.step();
+  EXPECT_EQ(a.dt(), b.dt());
+}
+
+// time.lagged_strain against the plain leapfrog: the closures of step n from the strain rates of step n - 1 change the
+// loose column's contraction (pore-pressure peak at A, front) and the dense column's suction by much less than the
+// leapfrog's difference from the midpoint scheme (LeapfrogFollowsTheMidpointScheme), at the same adaptive dt, with
+// the fluid mass exact and the solid volume conserved to round-off. The first step runs the strain pass.
+TEST(ColumnCollapse, LaggedStrainFollowsTheLeapfrog) {
+  Numerics lf, lag;
+  lf.integrator = lag.integrator = TimeIntegrator::verlet;
+  lag.lagged_strain = true;
+  for (const char* which : {"loose", "dense"}) {
+    const double t_end = std::strcmp(which, "loose") == 0 ? 0.1 : 0.05;
+    const CollapseRun leap = run_case(which, 2.5, t_end, 0, lf);
+    const CollapseRun lagged = run_case(which, 2.5, t_end, 0, lag);
+    std::printf("%s: steps %llu / %llu, front %.6f / %.6f m, height %.6f / %.6f m, p_e at A in [%.2f, %.2f] / "
+                "[%.2f, %.2f] Pa, solid KE %.5g / %.5g J/m (leapfrog / lagged strain)\n",
+                which, (unsigned long long)leap.steps, (unsigned long long)lagged.steps, leap.front, lagged.front,
+                leap.height, lagged.height, leap.p_min, leap.p_max, lagged.p_min, lagged.p_max, leap.solid_ke,
+                lagged.solid_ke);
+    EXPECT_NEAR(double(lagged.steps), double(leap.steps), 0.01 * double(leap.steps)) << which;
+    EXPECT_NEAR(lagged.front, leap.front, 2e-4) << which;
+    EXPECT_NEAR(lagged.height, leap.height, 2e-4) << which;
+    EXPECT_NEAR(lagged.solid_ke, leap.solid_ke, 0.02 * leap.solid_ke) << which;
+    if (std::strcmp(which, "loose") == 0) {
+      EXPECT_GT(lagged.p_max, 100.0);
+      EXPECT_NEAR(lagged.p_max, leap.p_max, 0.03 * leap.p_max);
+    } else {
+      EXPECT_LT(lagged.p_min, -50.0);
+      EXPECT_NEAR(lagged.p_min, leap.p_min, 0.03 * std::fabs(leap.p_min));
+    }
+    EXPECT_EQ(lagged.fluid_mass, lagged.fluid_mass0) << which;
+    const double tol = sizeof(real) == 4 ? 1e-7 : 1e-10;
+    EXPECT_LT(std::fabs(lagged.solid_volume - lagged.solid_volume0), tol * lagged.solid_volume0) << which;
+  }
+}
+
+// time.lagged_strain: the leapfrog's update, where it writes the next evaluation's state, also evaluates that
+// evaluation's closures from the strain rates its rates pass has just summed (GranularVerletStep's kLagged), so the
+// evaluation skips GranularLaggedClosures unless a re-sort came between: the same bits as with the pass, through 300
+// steps with rebuilds and a gate that starts to rise at step 50.
+TEST(ColumnCollapse, LaggedStrainClosuresInTheUpdateGiveTheSameState) {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  c.gate_open_time = 10;  // a gate in the scene (lifted below, not removed)
+  auto built = build_column_collapse(c);
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  n.lagged_strain = true;
+  Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
+  Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
+  b.set_closures_in_update(false);
+  expect_same_with_rising_gate(a, b, built, "closures evaluated by the update");
+  EXPECT_TRUE(same_bits(a.shear_rate(), b.shear_rate()));
+  EXPECT_TRUE(same_bits(a.solid_pressure(), b.solid_pressure()));
+}
+
+// time.lagged_strain is a leapfrog option of granular scenes: with the midpoint scheme it is refused by name.
+TEST(ColumnCollapse, LaggedStrainNeedsTheLeapfrog) {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  auto built = build_column_collapse(c);
+  Numerics n;
+  n.lagged_strain = true;
+  try {
+    Solver s(built.scene.particles, built.scene.domain, built.scene.model, n);
+    FAIL() << "accepted time.lagged_strain with the midpoint scheme";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("time.lagged_strain needs time.integrator = verlet"), std::string::npos)
+        << e.what();
+  }
+}
+
 // Verlet lists (sph.neighbour_list) against the cell walk: the same pairs in the same order (the flume has no
 // periodic axis), so 300 steps with neighbour rebuilds give the same bits; also with the implicit solid viscosity,
 // whose stored couplings are built from the same loop. One lane per particle and per wall, so that the GPU compares

@@ -76,6 +76,8 @@ class GranularSolver {
     if (!kTwoPhase) p.vel_s.clear();
     store_.upload(p);
     if (leapfrog()) leapfrog_has_prev_ = store_.enable_leapfrog(p);
+    if (num_.lagged_strain) strain_lag_ready_ = store_.enable_lagged_strain(p, kLaggedFluidStrain);
+    if (const char* e = std::getenv("GRANSPH_LAGGED_CLOSURES_IN_UPDATE"); e && *e) closures_in_update_ = *e != '0';
     // A wall's row is read only by the wall passes (GranularWallsA/B), which skip wall neighbours: fluid-only rows
     // serve (Numerics::wall_rows_fluid_only); the strain, rates and implicit passes skip wall particles.
     nb_.configure(grid_, m_.h, num_.cell_skin, num_.rebuild_every_step, num_.neighbour_list,
@@ -181,6 +183,26 @@ class GranularSolver {
   /// Two-phase leapfrog: whether its update also writes the next evaluation's phi_s, rho_f, p_f and records
   /// (kernels::GranularVerletStep::write_state; default on), for the A/B of the same-bits test.
   void set_state_in_update(bool on) { state_in_update_ = on; }
+  /// time.lagged_strain: whether the next evaluation's closures take the last rates pass's strain rates (false before
+  /// the first step of a fresh run, or after a checkpoint without them: that evaluation runs the strain pass).
+  bool lagged_strain_ready() const { return strain_lag_ready_; }
+  /// time.lagged_strain: the strain-rate norms ||S_s|| and (two-phase with turbulence; else empty) ||S_f|| that the
+  /// next evaluation's closures take, in the order of snapshot().
+  std::vector<real> lagged_solid_strain_rate() const { return store_.strain_s_prev.download(); }
+  std::vector<real> lagged_fluid_strain_rate() const { return store_.strain_f_prev.download(); }
+  /// time.lagged_strain: makes the strain rates of the last evaluation the ones the next evaluation's closures take,
+  /// as a step does after its update (for tests: refresh(), this, refresh() evaluates the closures at the same state
+  /// from the rates pass's sums instead of the strain pass's).
+  void lag_strain_of_last_evaluation() {
+    if (!num_.lagged_strain) throw std::logic_error("lag_strain_of_last_evaluation needs time.lagged_strain");
+    store_.advance_lagged_strain();
+    strain_lag_ready_ = true;
+    state_current_ = false;  // the next evaluation recomputes the state and the closures from the lagged rates
+  }
+  /// time.lagged_strain, two-phase: whether the leapfrog's update also evaluates the next evaluation's closures when
+  /// it writes the state (kernels::GranularVerletStep's kLagged; default on; the environment's
+  /// GRANSPH_LAGGED_CLOSURES_IN_UPDATE=0 turns it off, for A/B measurements), for the same-bits test.
+  void set_closures_in_update(bool on) { closures_in_update_ = on; }
   /// Iterations queued so far (>= implicit_iterations_total(); the excess did nothing).
   std::uint64_t implicit_iterations_queued() const { return cg_queued_iterations_; }
 
@@ -338,6 +360,9 @@ class GranularSolver {
   std::vector<real> solid_fraction() const { return phi_s_.download(); }
   std::vector<real> solid_pressure() const { return p_s_.download(); }
   std::vector<real> shear_rate() const { return gammadot_.download(); }
+  /// rho_s (nu_s + nu_t,s) and (two-phase; else empty) rho~ (nu_f + nu_t,f) [Pa s] of the last evaluation.
+  std::vector<real> solid_viscosity() const { return eta_s_.download(); }
+  std::vector<real> fluid_viscosity() const { return eta_f_.download(); }
 
   /// Names of the probe columns, per point (see probe()).
   static std::vector<std::string> probe_columns() {
@@ -587,6 +612,9 @@ class GranularSolver {
     const index_t* cs = nb_.cell_start();
     const index_t* ce = nb_.cell_end();
     const NeighbourListView nl = nb_.list();
+    // With time.lagged_strain the last leapfrog update may also have done the closures' work (closures_in_update_).
+    const bool closures_current = state_current_ && closures_current_;
+    closures_current_ = false;
     if constexpr (kTwoPhase) {
       if (state_current_) {  // the last leapfrog update did TwoPhaseState's work
         state_current_ = false;
@@ -598,10 +626,26 @@ class GranularSolver {
     }
     const int L = num_.lanes;  // resolved from "auto" in the constructor
     for_walls(walls_, num_, n_, "granular_walls_a", kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension, nl});
-    parallel_for_lanes("granular_strain", n_, L,
-                       kernels::GranularStrain<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{p, g, grid_, cs, ce, m_, nl});
+    if (num_.lagged_strain && strain_lag_ready_) {  // the closures from the last step's rates pass: no walk here
+      if (!closures_current)
+        parallel_for("granular_lagged_closures", n_,
+                   kernels::GranularLaggedClosures<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{
+                       p, g, m_, store_.strain_s_prev.data(), store_.strain_f_prev.data()});
+    } else {
+      parallel_for_lanes("granular_strain", n_, L,
+                         kernels::GranularStrain<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{p, g, grid_, cs, ce,
+                                                                                                  m_, nl});
+    }
     if constexpr (!kTwoPhase) parallel_for("dry_pressure", n_, DryPressure{p, g});
     for_walls(walls_, num_, n_, "granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_, nl});
+    if (leapfrog() && num_.lagged_strain) {  // ... and the strain rates summed for the next step's closures
+      constexpr int kStrain = kLaggedFluidStrain ? 2 : 1;
+      parallel_for_lanes("granular_rates", n_, L,
+                         kernels::GranularRates<D, kTwoPhase, true, kStrain>{
+                             p, g, grid_, cs, ce, m_, alpha_av_, nl, store_.acc_diss.data(), store_.acc_s_diss.data(),
+                             store_.drho_diss.data(), store_.strain_s.data(), store_.strain_f.data()});
+      return;
+    }
     if (leapfrog()) {  // the dissipative rates apart, for the leapfrog's lag
       parallel_for_lanes("granular_rates", n_, L,
                          kernels::GranularRates<D, kTwoPhase, true>{p, g, grid_, cs, ce, m_, alpha_av_, nl,
@@ -649,21 +693,40 @@ class GranularSolver {
                                              store_.acc_diss.data(),      store_.acc_s_diss.data(),
                                              store_.drho_diss.data(),     store_.acc_diss_prev.data(),
                                              store_.acc_s_diss_prev.data(), store_.drho_diss_prev.data()};
-    const kernels::GranularVerletStep<D, kTwoPhase> update{store_.view(), view(), l, grid_, m_,
-                                                           record_.stage_dt(1.0, dt_on_device_, dt_), real(dt_prev),
-                                                           euler, kTwoPhase && state_in_update_};
+    const bool write_state = kTwoPhase && state_in_update_;
+    const StageDt sdt = record_.stage_dt(1.0, dt_on_device_, dt_);
     {
       profile::Scope prof("stage:integrate");
-      if (reduced) {  // the end-of-step reduction in the update's kernel: it reads only the particle updated
-        update_and_reduce_into("granular_verlet", n_, update,
-                               EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
-                               Maxima<4>::filled(0), MaxOf<4>(), record_.end());
+      const EndOfStep eos{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()};
+      auto run = [&](const auto& update) {
+        if (reduced) {  // the end-of-step reduction in the update's kernel: it reads only the particle updated
+          update_and_reduce_into("granular_verlet", n_, update, eos, Maxima<4>::filled(0), MaxOf<4>(),
+                                 record_.end());
+        } else {
+          parallel_for("granular_verlet", n_, update);
+        }
+      };
+      if constexpr (kTwoPhase) {
+        if (num_.lagged_strain && closures_in_update_ && write_state) {  // and the next evaluation's closures
+          run(kernels::GranularVerletStep<D, true, true, Feat::turbulence, Feat::dilatancy>{
+              store_.view(), view(), l, grid_, m_, sdt, real(dt_prev), euler, true, store_.strain_s.data(),
+              store_.strain_f.data()});
+          closures_current_ = true;
+        } else {
+          run(kernels::GranularVerletStep<D, true>{store_.view(), view(), l, grid_, m_, sdt, real(dt_prev), euler,
+                                                   write_state});
+        }
       } else {
-        parallel_for("granular_verlet", n_, update);
+        run(kernels::GranularVerletStep<D, false>{store_.view(), view(), l, grid_, m_, sdt, real(dt_prev), euler,
+                                                  false});
       }
     }
     leapfrog_has_prev_ = true;
-    state_current_ = update.write_state;
+    state_current_ = write_state;
+    if (num_.lagged_strain) {  // this step's strain rates serve the next step's closures
+      store_.advance_lagged_strain();
+      strain_lag_ready_ = true;
+    }
     end_of_step(reduced);
   }
   /// An implicit viscosity solve runs after the corrector: it needs the dt on the host, and it changes the state
@@ -842,6 +905,11 @@ class GranularSolver {
   bool leapfrog_has_prev_ = false;  // the leapfrog's level n - 1 exists (else its next step is a forward Euler one)
   bool state_in_update_ = true;     // the leapfrog's update writes the state pass's fields (set_state_in_update)
   bool state_current_ = false;      // ... and the last one did, with no re-sort since: the next evaluation skips it
+  bool strain_lag_ready_ = false;   // time.lagged_strain: the last step's strain rates exist (else the strain pass)
+  bool closures_in_update_ = true;  // time.lagged_strain: the update evaluates the closures (set_closures_in_update)
+  bool closures_current_ = false;   // ... and the last one did (valid while state_current_)
+  /// time.lagged_strain also lags the fluid's strain rate where it is used: two-phase scenes with turbulence.
+  static constexpr bool kLaggedFluidStrain = kTwoPhase && Feat::turbulence;
 };
 
 }  // namespace gransph

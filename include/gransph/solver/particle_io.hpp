@@ -99,6 +99,11 @@ void add_checkpoint_field_views(FrameFields<D>& f) {
     f.views.push_back(io::make_field("leapfrog_solid_volume_prev", p.solid_prev.data(), p.size(), 1, vol));
     f.views.push_back(io::make_field("leapfrog_solid_volume_carry_prev", p.solid_carry_prev.data(), p.size(), 1, vol));
   }
+  // time.lagged_strain: the last rates pass's strain-rate norms, which the next step's closures read.
+  if (p.strain_s_prev.size() == p.size() && p.size() > 0)
+    f.views.push_back(io::make_field("lagged_strain_rate_solid", p.strain_s_prev.data(), p.size(), 1, "1/s"));
+  if (p.strain_f_prev.size() == p.size() && p.size() > 0)
+    f.views.push_back(io::make_field("lagged_strain_rate_fluid", p.strain_f_prev.data(), p.size(), 1, "1/s"));
 }
 
 /// Rebuilds a particle set from a checkpoint (the fields make_field_views and add_checkpoint_field_views write).
@@ -132,6 +137,8 @@ HostParticles<D> particles_from_checkpoint(const io::Checkpoint& c) {
     p.solid_prev = c.field("leapfrog_solid_volume_prev").to_vector<real>();
     p.solid_carry_prev = c.field("leapfrog_solid_volume_carry_prev").to_vector<real>();
   }
+  if (c.has_field("lagged_strain_rate_solid")) p.strain_s_prev = c.field("lagged_strain_rate_solid").to_vector<real>();
+  if (c.has_field("lagged_strain_rate_fluid")) p.strain_f_prev = c.field("lagged_strain_rate_fluid").to_vector<real>();
   return p;
 }
 

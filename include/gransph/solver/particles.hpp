@@ -56,6 +56,10 @@ struct HostParticles {
   /// carry, the lagged dissipative solid acceleration. Empty = absent, as above.
   std::vector<Vec<D, real>> vel_s_prev, acc_s_diss_prev;
   std::vector<real> solid_prev, solid_carry_prev;
+  /// time.lagged_strain (granular leapfrog): the strain-rate norms ||S_s|| and (two-phase with turbulence) ||S_f|| of
+  /// the last rates pass, which the next step's closures use. Saved in checkpoints (bit-identical resume); empty =
+  /// absent: the next evaluation runs the strain pass.
+  std::vector<real> strain_s_prev, strain_f_prev;
 
   std::size_t size() const { return pos.size(); }
   /// Appends one particle; ids are assigned in order.
@@ -159,6 +163,8 @@ class ParticleStore {
         h.solid_carry_prev = solid_carry_prev.download();
       }
     }
+    if (strain_s_prev.allocated()) h.strain_s_prev = strain_s_prev.download();
+    if (strain_f_prev.allocated()) h.strain_f_prev = strain_f_prev.download();
     return h;
   }
 
@@ -218,6 +224,30 @@ class ParticleStore {
     return has_prev;
   }
 
+  /// Allocates the lagged strain rates (time.lagged_strain): this evaluation's norms, written by the rates pass, and the
+  /// last step's, which the closures read and the sort carries with the particles; the fluid's (`fluid`) only for
+  /// two-phase scenes with turbulence. 2 (or 4) reals per particle. Returns true when `h` holds the last step's norms
+  /// (a checkpoint of a run with the option), which are then uploaded.
+  bool enable_lagged_strain(const HostParticles<D>& h, bool fluid) {
+    const std::size_t n = std::size_t(n_);
+    const bool has_prev = h.strain_s_prev.size() == n && (!fluid || h.strain_f_prev.size() == n);
+    strain_s.resize(n_);
+    fill(strain_s, real(0));
+    upload_or_zero(strain_s_prev, has_prev ? h.strain_s_prev : std::vector<real>{}, real(0));
+    if (fluid) {
+      strain_f.resize(n_);
+      fill(strain_f, real(0));
+      upload_or_zero(strain_f_prev, has_prev ? h.strain_f_prev : std::vector<real>{}, real(0));
+    }
+    return has_prev;
+  }
+  /// The step is over: this evaluation's strain rates become the last step's (a swap; the new scratch is rewritten by
+  /// the next rates pass before anything reads it).
+  void advance_lagged_strain() {
+    strain_s.swap(strain_s_prev);
+    if (strain_f.allocated()) strain_f.swap(strain_f_prev);
+  }
+
   /// Puts the particles in the order of the neighbour search's permutation (state fields only: rates and the
   /// predictor copies are recomputed after a sort; the leapfrog's earlier level is state and moves too).
   void reorder(const index_t* perm) {
@@ -249,6 +279,8 @@ class ParticleStore {
         reorder_field(acc_s_diss_prev, tmp_vec_, perm);
       }
     }
+    reorder_field(strain_s_prev, tmp_real_, perm);  // (absent unless enable_lagged_strain)
+    reorder_field(strain_f_prev, tmp_real_, perm);
   }
 
   index_t size() const { return n_; }
@@ -263,6 +295,7 @@ class ParticleStore {
   DeviceBuffer<real> drho_diss, drho_diss_prev, rho_carry_prev;  // allocated only by enable_leapfrog()
   DeviceBuffer<Vec<D, real>> acc_s_diss, acc_s_diss_prev;  // allocated only by enable_leapfrog(), two-phase
   DeviceBuffer<real> solid_carry_prev;                      // allocated only by enable_leapfrog(), two-phase
+  DeviceBuffer<real> strain_s, strain_s_prev, strain_f, strain_f_prev;  // only by enable_lagged_strain()
 
  private:
   /// A field that may be absent on the host (an older checkpoint, a fresh scene): uploaded, or n_ zeros.
