@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Session 20's device call: SPHERIC's list build and the leapfrog's updates against the binaries before them (OLD),
-# then long runs for what is left of the budget. (Session 20's first call also swept gpu.list_lanes, the team-built
-# list, with a part "sweep"; both are gone: docs/performance.md, session 20.) Parts, in the order PARTS names them:
+# A device call of A/B parts against the binaries before a change (OLD), then long runs for what is left of the budget
+# (written for session 20: SPHERIC's list build and the leapfrog's updates; since used by sessions 22 and 23, and its
+# first call's part "sweep", the team-built list, is gone: docs/performance.md, session 20). Parts, in the order
+# PARTS names them:
 #   whole    SPHERIC (the leapfrog) over its whole 1 s (10 x 580 steps after 20: steps 20-5 820, the run's 5 820
 #            steps), OLD and B; the mean of the repeats is the whole run's ms/step;
 #   ncu      Nsight Compute of the list build in SPHERIC, OLD's and B's
@@ -9,6 +10,11 @@
 #   tests    GPU tests, TESTS (call_hold_and_collapse.sh's form; default test_neighbours:*);
 #   collapse the 2D two-phase leapfrog at 1 mm and 2 mm, OLD against B (COLLAPSE_BUILDS: ab_binaries.sh's builds);
 #   (WHOLE_BUILDS replaces the builds of whole; COLLAPSE_CASES, ab_binaries.sh's cases, those of collapse.)
+#   collapse2 a second A/B of the same form: COLLAPSE2_CASES with COLLAPSE2_BUILDS (e.g. the midpoint scheme, whose
+#            builds cannot take a leapfrog-only override);
+#   runs     collapse_runs.sh, one run after another (RUNS_SERIAL=0: side by side): RUNS_SPEC (its RUNS form) with
+#            RUNS_B's column_collapse, each for at most RUNS_BUDGET seconds and what is left less the later parts'
+#            reserve RUNS_RESERVE; in runs/.
 #   dense    collapse_runs.sh: the dense column, leapfrog, 2 mm, to 33 s, with DENSE_B's column_collapse, resumed
 #            from runs/dense-verlet when carried; what it leaves in dense/runs.tar.gz continues it.
 #   deposit  the 3 mm deposit's hold under still water (water_variants.sh, dep-3mm, DEPOSIT_B's column_collapse), from
@@ -57,6 +63,18 @@ for part in $PARTS; do
       grep -h "rc \|FAILED\|PASSED" "$OUT"/test_*.log 2>/dev/null | tail -20 >> "$OUT/summary.txt" ;;
     collapse) ab collapse 600 3 "${COLLAPSE_CASES:-column_collapse:scene.dp=0.001,$V;column_collapse:scene.dp=0.002,$V}" \
                 "${COLLAPSE_BUILDS:-old=$OLD new=$B}" ;;
+    collapse2) ab collapse2 600 3 "${COLLAPSE2_CASES:-column_collapse:scene.dp=0.001}" "${COLLAPSE2_BUILDS:-old=$OLD new=$B}" ;;
+    runs)
+      left=$(( BUDGET - $(now) - ${RUNS_RESERVE:-45} ))
+      [ -n "${RUNS_BUDGET:-}" ] && [ "$RUNS_BUDGET" -lt "$left" ] && left=$RUNS_BUDGET
+      if [ "$left" -gt 30 ]; then
+        OUT="$OUT/runs" BIN="${RUNS_B:-$B}" BUDGET=$left SERIAL="${RUNS_SERIAL:-1}" RUNS="${RUNS_SPEC:?RUNS_SPEC not set}" \
+          validation/device/collapse_runs.sh > res/runs.log 2>&1
+        log "runs rc $?"
+        cat res/summary.txt >> "$OUT/summary.txt" 2>/dev/null
+      else
+        log "runs: no time left ($left s)"
+      fi ;;
     dense)
       left=$(( BUDGET - $(now) - 45 ))
       if [ "$left" -gt 30 ]; then
@@ -79,7 +97,7 @@ for part in $PARTS; do
       else
         log "deposit: no time left ($left s)"
       fi ;;
-    *) log "unknown part '$part' (whole, ncu, tests, collapse, dense, deposit)" ;;
+    *) log "unknown part '$part' (whole, ncu, tests, collapse, collapse2, runs, dense, deposit)" ;;
   esac
 done
 # The device returns a limited number of files: the parts' folders go back as one archive.
