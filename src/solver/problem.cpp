@@ -30,10 +30,12 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
             "(and at the start of a run without the leapfrog's earlier level), which re-couples its two parity "
             "chains; 0 = by scene: 40 single-phase, 4 granular (docs/numerics.md)",
             0);
-  p.add_bool("time.lagged_strain", false,
-             "granular scenes with time.integrator = verlet: the closures (p_s, mu(I_m), viscosities) take the strain "
-             "rates the last step's rates pass summed, so the strain pass's neighbour walk runs only at the first step "
-             "(faster; changes the closures by O(dt); see docs/numerics.md)");
+  p.add_string("time.lagged_strain", "auto",
+               "granular scenes with time.integrator = verlet: the closures (p_s, mu(I_m), viscosities) take the strain "
+               "rates the last step's rates pass summed, so the strain pass's neighbour walk runs only at the first "
+               "step (faster; changes the closures by O(dt); see docs/numerics.md): on, off, or auto = on with the "
+               "granular leapfrog",
+               {"auto", "on", "off"});
   p.add_real("time.dt_min", 1e-12, "s", "the run stops with an error if the adaptive dt falls below this", 0.0);
   p.add_real("sph.h_factor", default_h_factor, "-", "smoothing length h = h_factor * particle spacing (support 2h)", 0.5, 4.0);
   p.add_string("sph.kernel", "wendland", "smoothing kernel", {"wendland", "cubic"});
@@ -126,7 +128,8 @@ Numerics numerics_from(const ParamSet& p) {
   n.fixed_dt_check_interval = static_cast<int>(p.integer("time.fixed_dt_check_interval"));
   n.integrator = p.string("time.integrator") == "verlet" ? TimeIntegrator::verlet : TimeIntegrator::midpoint;
   n.verlet_euler_interval = static_cast<int>(p.integer("time.verlet_euler_interval"));
-  n.lagged_strain = p.boolean("time.lagged_strain");
+  const std::string ls = p.string("time.lagged_strain");
+  n.lagged_strain = ls == "auto" ? -1 : (ls == "on" ? 1 : 0);
   n.lanes = static_cast<int>(p.integer("gpu.lanes"));
   n.wall_lanes = static_cast<int>(p.integer("gpu.wall_lanes"));
   const std::string wl = p.string("gpu.wall_list");

@@ -592,7 +592,7 @@ class CliCase(unittest.TestCase):
         the next step's closures take, so the resumed run (mid-chain, as above) is bit-identical to the uninterrupted
         one; without them the resumed step would run the strain pass at the new level and differ."""
         self.expect_collapse_resume(["--time.integrator", "verlet", "--time.verlet_euler_interval", "40",
-                                     "--time.lagged_strain", "true"])
+                                     "--time.lagged_strain", "on"])
 
     def expect_collapse_resume(self, extra):
         if h5py is None:

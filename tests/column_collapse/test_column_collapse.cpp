@@ -257,6 +257,8 @@ double pore_pressure_noise(const Numerics& n, double t_from, double t_end, doubl
 // 1.5x: with an Euler step every 4th step (the granular default), 6 mm, 1.0-2.5 s, the rms of its successive
 // differences was 50.2 Pa, against 45.0 for the midpoint scheme and 126.2 with an Euler step every 40th (the
 // single-phase default, which left the 2 mm pore pressure ~3x noisier than the midpoint's on the GPU, session 18).
+// With the lagged strain rate (the leapfrog's default since session 23) it is 58.9 Pa here; at 2 mm on the GPU the
+// lag made it quieter (27-28 against 31-32 Pa, docs/numerics.md).
 // The midpoint figure is not rerun here (it costs twice the leapfrog's 40 s); the bound is 1.5x its 45 Pa.
 TEST(ColumnCollapse, LeapfrogPorePressureIsNotNoisierThanTheMidpointScheme) {
   Numerics lf;
@@ -338,14 +340,14 @@ TEST(ColumnCollapse, LaggedStrainClosuresEqualTheStrainPass) {
   ASSERT_GT(built.scene.model.smagorinsky.Cs, 0);
   Numerics lag;
   lag.integrator = TimeIntegrator::verlet;
-  lag.lagged_strain = true;
+  lag.lagged_strain = 1;
   lag.rebuild_every_step = true;
   Solver a(built.scene.particles, built.scene.domain, built.scene.model, lag);
   EXPECT_FALSE(a.lagged_strain_ready());
   for (int k = 0; k < 200; ++k) a.step();
   EXPECT_TRUE(a.lagged_strain_ready());
   Numerics plain = lag;
-  plain.lagged_strain = false;
+  plain.lagged_strain = 0;
   Solver b(a.snapshot(), built.scene.domain, built.scene.model, plain);
   b.refresh();
   a.refresh();  // the rates pass sums the strain rates of this state ...
@@ -378,7 +380,8 @@ TEST(ColumnCollapse, LaggedStrainClosuresEqualTheStrainPass) {
 TEST(ColumnCollapse, LaggedStrainFollowsTheLeapfrog) {
   Numerics lf, lag;
   lf.integrator = lag.integrator = TimeIntegrator::verlet;
-  lag.lagged_strain = true;
+  lf.lagged_strain = 0;
+  lag.lagged_strain = 1;
   for (const char* which : {"loose", "dense"}) {
     const double t_end = std::strcmp(which, "loose") == 0 ? 0.1 : 0.05;
     const CollapseRun leap = run_case(which, 2.5, t_end, 0, lf);
@@ -416,7 +419,7 @@ TEST(ColumnCollapse, LaggedStrainClosuresInTheUpdateGiveTheSameState) {
   auto built = build_column_collapse(c);
   Numerics n;
   n.integrator = TimeIntegrator::verlet;
-  n.lagged_strain = true;
+  n.lagged_strain = 1;
   Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
   Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
   b.set_closures_in_update(false);
@@ -425,13 +428,22 @@ TEST(ColumnCollapse, LaggedStrainClosuresInTheUpdateGiveTheSameState) {
   EXPECT_TRUE(same_bits(a.solid_pressure(), b.solid_pressure()));
 }
 
-// time.lagged_strain is a leapfrog option of granular scenes: with the midpoint scheme it is refused by name.
+// time.lagged_strain is a leapfrog option of granular scenes, on by default there and off elsewhere; asked for with the
+// midpoint scheme it is refused by name.
 TEST(ColumnCollapse, LaggedStrainNeedsTheLeapfrog) {
   auto c = ColumnCollapseConfig::paper("loose");
   c.dp = 6e-3;
   auto built = build_column_collapse(c);
   Numerics n;
-  n.lagged_strain = true;
+  // by default (-1, auto) on with the granular leapfrog only, and off for single-phase scenes
+  EXPECT_FALSE(n.lagged_strain_for(true));
+  EXPECT_FALSE(Solver(built.scene.particles, built.scene.domain, built.scene.model, n).lagged_strain());
+  n.integrator = TimeIntegrator::verlet;
+  EXPECT_TRUE(n.lagged_strain_for(true));
+  EXPECT_FALSE(n.lagged_strain_for(false));
+  EXPECT_TRUE(Solver(built.scene.particles, built.scene.domain, built.scene.model, n).lagged_strain());
+  n.integrator = TimeIntegrator::midpoint;
+  n.lagged_strain = 1;
   try {
     Solver s(built.scene.particles, built.scene.domain, built.scene.model, n);
     FAIL() << "accepted time.lagged_strain with the midpoint scheme";
@@ -532,40 +544,47 @@ TEST(ColumnCollapse, DtOnDeviceGivesTheSameState) {
 // loose column at 6 mm in a 10 cm flume for 0.02 s (the contraction's pore-pressure rise at Point A, the first
 // millimetre of the front), 2D against a 3D slab of the fewest columns the periodic axis allows.
 TEST(ColumnCollapse, ThreeDSlabFollowsTheTwoDColumn) {
-  auto c = ColumnCollapseConfig::paper("loose");
-  c.dp = 6e-3;
-  c.flume_length = 0.10;
-  c.slab_columns = 10;
-  auto b2 = build_column_collapse<2>(c);
-  auto b3 = build_column_collapse<3>(c);
-  GranularSolver<Features<2, Phases::two_phase, true, true>> s2(b2.scene.particles, b2.scene.domain, b2.scene.model,
-                                                                   Numerics{});
-  GranularSolver<Features<3, Phases::two_phase, true, true>> s3(b3.scene.particles, b3.scene.domain, b3.scene.model,
-                                                                   Numerics{});
-  EXPECT_EQ(b3.scene.particles.size(), 10 * b2.scene.particles.size());  // ten copies across the width
-  const Vec<2, real> A2{{real(0.025), real(0.5 * c.dp)}};
-  const Vec<3, real> A3{{real(0.025), real(0.03), real(0.5 * c.dp)}};
-  s2.refresh();
-  s3.refresh();
-  const double f2 = collapse_front(s2.snapshot(), s2.solid_fraction(), 0.3);
-  const double f3 = collapse_front(s3.snapshot(), s3.solid_fraction(), 0.3);
-  while (s2.time() < 0.02) s2.step();
-  while (s3.time() < 0.02) s3.step();
-  s2.refresh();
-  s3.refresh();
-  const double p_hydro = c.material.rho_f * c.g * (c.water_depth - 0.5 * c.dp);
-  const auto r2 = s2.probe({A2})[0], r3 = s3.probe({A3})[0];
-  const double df2 = collapse_front(s2.snapshot(), s2.solid_fraction(), 0.3) - f2;
-  const double df3 = collapse_front(s3.snapshot(), s3.solid_fraction(), 0.3) - f3;
-  const double h2 = collapse_height(s2.snapshot(), s2.solid_fraction(), 0.3, 0.01);
-  const double h3 = collapse_height(s3.snapshot(), s3.solid_fraction(), 0.3, 0.01);
-  std::printf("2D / 3D slab at t = %.4f / %.4f s: front moved %.3g / %.3g m, height %.5f / %.5f m, p_excess at A "
-              "%.1f / %.1f Pa, phi_s at A %.6f / %.6f\n",
-              s2.time(), s3.time(), df2, df3, h2, h3, r2[0] - p_hydro, r3[0] - p_hydro, r2[2], r3[2]);
-  EXPECT_GT(df2, 2e-4);  // the column has started to move
-  EXPECT_NEAR(df3, df2, 0.05 * df2);
-  EXPECT_NEAR(h3, h2, 1e-4);
-  EXPECT_GT(r2[0] - p_hydro, 100.0);  // the loose column's contraction: positive excess pore pressure in both
-  EXPECT_NEAR(r3[0] - p_hydro, r2[0] - p_hydro, 0.15 * (r2[0] - p_hydro));
-  EXPECT_NEAR(r3[2], r2[2], 1e-4);
+  // both integrators; the leapfrog with its default lagged strain rate (the 3D rates pass sums 18 gradient terms)
+  for (const TimeIntegrator ti : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
+    SCOPED_TRACE(ti == TimeIntegrator::verlet ? "verlet" : "midpoint");
+    Numerics n;
+    n.integrator = ti;
+    auto c = ColumnCollapseConfig::paper("loose");
+    c.dp = 6e-3;
+    c.flume_length = 0.10;
+    c.slab_columns = 10;
+    auto b2 = build_column_collapse<2>(c);
+    auto b3 = build_column_collapse<3>(c);
+    GranularSolver<Features<2, Phases::two_phase, true, true>> s2(b2.scene.particles, b2.scene.domain, b2.scene.model,
+                                                                     n);
+    GranularSolver<Features<3, Phases::two_phase, true, true>> s3(b3.scene.particles, b3.scene.domain, b3.scene.model,
+                                                                     n);
+    EXPECT_EQ(s3.lagged_strain(), ti == TimeIntegrator::verlet);
+    EXPECT_EQ(b3.scene.particles.size(), 10 * b2.scene.particles.size());  // ten copies across the width
+    const Vec<2, real> A2{{real(0.025), real(0.5 * c.dp)}};
+    const Vec<3, real> A3{{real(0.025), real(0.03), real(0.5 * c.dp)}};
+    s2.refresh();
+    s3.refresh();
+    const double f2 = collapse_front(s2.snapshot(), s2.solid_fraction(), 0.3);
+    const double f3 = collapse_front(s3.snapshot(), s3.solid_fraction(), 0.3);
+    while (s2.time() < 0.02) s2.step();
+    while (s3.time() < 0.02) s3.step();
+    s2.refresh();
+    s3.refresh();
+    const double p_hydro = c.material.rho_f * c.g * (c.water_depth - 0.5 * c.dp);
+    const auto r2 = s2.probe({A2})[0], r3 = s3.probe({A3})[0];
+    const double df2 = collapse_front(s2.snapshot(), s2.solid_fraction(), 0.3) - f2;
+    const double df3 = collapse_front(s3.snapshot(), s3.solid_fraction(), 0.3) - f3;
+    const double h2 = collapse_height(s2.snapshot(), s2.solid_fraction(), 0.3, 0.01);
+    const double h3 = collapse_height(s3.snapshot(), s3.solid_fraction(), 0.3, 0.01);
+    std::printf("2D / 3D slab at t = %.4f / %.4f s: front moved %.3g / %.3g m, height %.5f / %.5f m, p_excess at A "
+                "%.1f / %.1f Pa, phi_s at A %.6f / %.6f\n",
+                s2.time(), s3.time(), df2, df3, h2, h3, r2[0] - p_hydro, r3[0] - p_hydro, r2[2], r3[2]);
+    EXPECT_GT(df2, 2e-4);  // the column has started to move
+    EXPECT_NEAR(df3, df2, 0.05 * df2);
+    EXPECT_NEAR(h3, h2, 1e-4);
+    EXPECT_GT(r2[0] - p_hydro, 100.0);  // the loose column's contraction: positive excess pore pressure in both
+    EXPECT_NEAR(r3[0] - p_hydro, r2[0] - p_hydro, 0.15 * (r2[0] - p_hydro));
+    EXPECT_NEAR(r3[2], r2[2], 1e-4);
+  }
 }

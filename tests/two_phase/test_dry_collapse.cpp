@@ -2,6 +2,8 @@
 // the runout stops growing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "dry_collapse_problem.hpp"
@@ -61,6 +63,64 @@ TEST(DryCollapse, LeapfrogFollowsTheMidpointScheme) {
   EXPECT_NEAR(r_leap, r_mid, 0.5 * c.dp);
   EXPECT_NEAR(double(leap.steps()), double(mid.steps()), 0.02 * double(mid.steps()));
   EXPECT_NEAR(leap.diagnostics().solid_volume, d0.solid_volume, 1e-12 * d0.solid_volume);
+}
+
+// The lagged strain rate (time.lagged_strain, on by default with the leapfrog) in the dry solver: its rates pass sums
+// the grains' velocity gradient with the strain pass's terms in the same order (GranularRates<2, false, true, 1>), so
+// at a moving state (300 leapfrog steps, the cells rebuilt at every step so that a solver made from the snapshot walks
+// the same neighbours in the same order) the closures from those sums equal the strain pass's to the bit away from
+// the walls, and within 1e-3 next to them.
+TEST(DryCollapse, LaggedStrainClosuresEqualTheStrainPass) {
+  DryCollapseConfig c;
+  auto s = build_dry_collapse(c);
+  using Dry = GranularSolver<Features<2, Phases::dry_granular>>;
+  Numerics lag;
+  lag.integrator = TimeIntegrator::verlet;
+  lag.rebuild_every_step = true;
+  Dry a(s.particles, s.domain, s.model, lag, s.alpha_av);
+  ASSERT_TRUE(a.lagged_strain());  // by default with the leapfrog
+  for (int k = 0; k < 300; ++k) a.step();
+  Numerics plain = lag;
+  plain.lagged_strain = 0;
+  Dry b(a.snapshot(), s.domain, s.model, plain, s.alpha_av);
+  ASSERT_FALSE(b.lagged_strain());
+  b.refresh();
+  a.refresh();
+  a.lag_strain_of_last_evaluation();
+  a.refresh();
+  const auto ha = a.snapshot(), hb = b.snapshot();
+  ASSERT_EQ(ha.size(), hb.size());
+  auto by_id = [](const HostParticles<2>& h, const std::vector<real>& v) {
+    std::vector<real> r(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      r[h.id[i]] = h.type[i] == static_cast<std::uint8_t>(ParticleType::wall) ? real(0) : v[i];
+    return r;
+  };
+  // Next to the walls the two differ a little: in a dry scene GranularWallsB rewrites the walls' rho~ after the strain
+  // pass, so the strain pass weighs a wall neighbour with the last evaluation's wall volume and the rates pass with
+  // this one's (measured: 76 of the 400 sheared particles, by at most 1e-4 relative). Everywhere else: the same bits.
+  auto compare = [&](const std::vector<real>& x, const std::vector<real>& y, const char* what) {
+    int same = 0, n = 0;
+    double worst = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (x[i] == 0 && y[i] == 0) continue;
+      ++n;
+      same += x[i] == y[i];
+      worst = std::max(worst, std::fabs(double(x[i]) - double(y[i])) / std::max(1e-30, std::fabs(double(y[i]))));
+    }
+    std::printf("%s: %d of %d the same to the bit, the largest relative difference %.3g\n", what, same, n, worst);
+    EXPECT_GT(n, 100) << what;
+    EXPECT_GE(same, 3 * n / 4) << what;
+    EXPECT_LT(worst, 1e-3) << what;
+  };
+  const auto ga = by_id(ha, a.shear_rate()), gb = by_id(hb, b.shear_rate());
+  compare(ga, gb, "shear rate");
+  compare(by_id(ha, a.solid_pressure()), by_id(hb, b.solid_pressure()), "solid pressure");
+  compare(by_id(ha, a.solid_viscosity()), by_id(hb, b.solid_viscosity()), "solid viscosity");
+  EXPECT_GT(*std::max_element(ga.begin(), ga.end()), real(1));  // the grains are sheared
+  a.step();
+  b.step();
+  EXPECT_NEAR(a.dt(), b.dt(), 1e-3 * b.dt());
 }
 
 // The dry solver's time step chosen on the device (Numerics::dt_on_device: no sound speed, c = the solid wave speed)

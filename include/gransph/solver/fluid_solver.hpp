@@ -40,8 +40,13 @@ struct Numerics {
   int verlet_euler_interval = 0;
   /// verlet, granular scenes: the closures (p_s, mu(I_m), the viscosities) of step n take the strain rates that the
   /// rates pass of step n - 1 summed over its own walk, so the strain pass's walk runs only at the first step
-  /// (docs/numerics.md, "The lagged strain rate"). Off by default: a change of the scheme, by O(dt) in the closures.
-  bool lagged_strain = false;
+  /// (docs/numerics.md, "The lagged strain rate"). 1 on, 0 off, -1 auto: on with the granular leapfrog, off
+  /// otherwise (lagged_strain_for()). On is refused with the midpoint scheme and by single-phase scenes.
+  int lagged_strain = -1;
+  /// Whether a scene (granular or not) lags its strain rates: lagged_strain, or by the integrator where it is -1.
+  bool lagged_strain_for(bool granular) const {
+    return lagged_strain > 0 || (lagged_strain < 0 && granular && integrator == TimeIntegrator::verlet);
+  }
   double cfl_acoustic = 0.25;  ///< dt <= C h / (c0 + |u|max)
   double cfl_force = 0.25;     ///< dt <= C sqrt(h / |a|max)
   double cfl_viscous = 0.125;  ///< dt <= C h^2 / nu
@@ -107,10 +112,10 @@ struct Numerics {
   void validate() const {
     if (integrator == TimeIntegrator::verlet && verlet_euler_interval < 0)
       throw std::invalid_argument("time.verlet_euler_interval must be >= 0 (0: by scene)");
-    if (lagged_strain && integrator != TimeIntegrator::verlet)
+    if (lagged_strain > 0 && integrator != TimeIntegrator::verlet)
       throw std::invalid_argument("time.lagged_strain needs time.integrator = verlet (the midpoint scheme's two "
                                   "evaluations per step have no rates pass of the step before to take the strain "
-                                  "rates from); set time.integrator = verlet or time.lagged_strain = false");
+                                  "rates from); set time.integrator = verlet or time.lagged_strain = auto");
   }
 
   /// The time-step rule as plain numbers (for the device).
@@ -224,9 +229,9 @@ class FluidSolver {
       : domain_(domain), model_(model), num_(numerics) {
     if (particles.size() == 0) throw std::invalid_argument("the scene has no particles");
     numerics.validate();
-    if (numerics.lagged_strain)
+    if (numerics.lagged_strain > 0)
       throw std::invalid_argument("time.lagged_strain applies to granular scenes (it lags their strain-rate "
-                                  "closures); this scene is single-phase and has none: set time.lagged_strain = false");
+                                  "closures); this scene is single-phase and has none: set time.lagged_strain = auto");
     if (particles.size() >= (1u << 29)) throw std::invalid_argument("more than 2^29 particles");
     model_.eta2 = real(0.01) * model_.h * model_.h;
     const real cell = real(2) * model_.h * real(1.0 + num_.cell_skin);

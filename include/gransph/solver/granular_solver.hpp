@@ -76,7 +76,8 @@ class GranularSolver {
     if (!kTwoPhase) p.vel_s.clear();
     store_.upload(p);
     if (leapfrog()) leapfrog_has_prev_ = store_.enable_leapfrog(p);
-    if (num_.lagged_strain) strain_lag_ready_ = store_.enable_lagged_strain(p, kLaggedFluidStrain);
+    lagged_ = num_.lagged_strain_for(true);
+    if (lagged_) strain_lag_ready_ = store_.enable_lagged_strain(p, kLaggedFluidStrain);
     if (const char* e = std::getenv("GRANSPH_LAGGED_CLOSURES_IN_UPDATE"); e && *e) closures_in_update_ = *e != '0';
     // A wall's row is read only by the wall passes (GranularWallsA/B), which skip wall neighbours: fluid-only rows
     // serve (Numerics::wall_rows_fluid_only); the strain, rates and implicit passes skip wall particles.
@@ -85,7 +86,9 @@ class GranularSolver {
     n_ = store_.size();
     const index_t walls = count_walls(p.type);
     // Granular scenes keep the 2D rule of auto_lanes in 3D too: its 3D rule (4 lanes) was measured on single-phase
-    // SPHERIC, and in the 3D two-phase slab (278 400 particles) 2 lanes were the fastest, 4 lost 10-11 % (session 19).
+    // SPHERIC, and in the 3D two-phase slab (278 400 particles) 2 lanes were the fastest, 4 lost 10-11 % (session 19);
+    // the 2D leapfrog has a rule of its own (session 23).
+    if (num_.lanes <= 0) num_.lanes = auto_granular_lanes(n_, D, leapfrog(), lagged_);
     resolve_teams(num_, n_, walls, 2);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
@@ -183,6 +186,8 @@ class GranularSolver {
   /// Two-phase leapfrog: whether its update also writes the next evaluation's phi_s, rho_f, p_f and records
   /// (kernels::GranularVerletStep::write_state; default on), for the A/B of the same-bits test.
   void set_state_in_update(bool on) { state_in_update_ = on; }
+  /// Whether this solver lags its strain rates (time.lagged_strain, or by the integrator: Numerics::lagged_strain_for).
+  bool lagged_strain() const { return lagged_; }
   /// time.lagged_strain: whether the next evaluation's closures take the last rates pass's strain rates (false before
   /// the first step of a fresh run, or after a checkpoint without them: that evaluation runs the strain pass).
   bool lagged_strain_ready() const { return strain_lag_ready_; }
@@ -194,7 +199,7 @@ class GranularSolver {
   /// as a step does after its update (for tests: refresh(), this, refresh() evaluates the closures at the same state
   /// from the rates pass's sums instead of the strain pass's).
   void lag_strain_of_last_evaluation() {
-    if (!num_.lagged_strain) throw std::logic_error("lag_strain_of_last_evaluation needs time.lagged_strain");
+    if (!lagged_) throw std::logic_error("lag_strain_of_last_evaluation needs time.lagged_strain");
     store_.advance_lagged_strain();
     strain_lag_ready_ = true;
     state_current_ = false;  // the next evaluation recomputes the state and the closures from the lagged rates
@@ -626,7 +631,7 @@ class GranularSolver {
     }
     const int L = num_.lanes;  // resolved from "auto" in the constructor
     for_walls(walls_, num_, n_, "granular_walls_a", kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension, nl});
-    if (num_.lagged_strain && strain_lag_ready_) {  // the closures from the last step's rates pass: no walk here
+    if (lagged_ && strain_lag_ready_) {  // the closures from the last step's rates pass: no walk here
       if (!closures_current)
         parallel_for("granular_lagged_closures", n_,
                    kernels::GranularLaggedClosures<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{
@@ -638,7 +643,7 @@ class GranularSolver {
     }
     if constexpr (!kTwoPhase) parallel_for("dry_pressure", n_, DryPressure{p, g});
     for_walls(walls_, num_, n_, "granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_, nl});
-    if (leapfrog() && num_.lagged_strain) {  // ... and the strain rates summed for the next step's closures
+    if (leapfrog() && lagged_) {  // ... and the strain rates summed for the next step's closures
       constexpr int kStrain = kLaggedFluidStrain ? 2 : 1;
       parallel_for_lanes("granular_rates", n_, L,
                          kernels::GranularRates<D, kTwoPhase, true, kStrain>{
@@ -707,7 +712,7 @@ class GranularSolver {
         }
       };
       if constexpr (kTwoPhase) {
-        if (num_.lagged_strain && closures_in_update_ && write_state) {  // and the next evaluation's closures
+        if (lagged_ && closures_in_update_ && write_state) {  // and the next evaluation's closures
           run(kernels::GranularVerletStep<D, true, true, Feat::turbulence, Feat::dilatancy>{
               store_.view(), view(), l, grid_, m_, sdt, real(dt_prev), euler, true, store_.strain_s.data(),
               store_.strain_f.data()});
@@ -723,7 +728,7 @@ class GranularSolver {
     }
     leapfrog_has_prev_ = true;
     state_current_ = write_state;
-    if (num_.lagged_strain) {  // this step's strain rates serve the next step's closures
+    if (lagged_) {  // this step's strain rates serve the next step's closures
       store_.advance_lagged_strain();
       strain_lag_ready_ = true;
     }
@@ -905,6 +910,7 @@ class GranularSolver {
   bool leapfrog_has_prev_ = false;  // the leapfrog's level n - 1 exists (else its next step is a forward Euler one)
   bool state_in_update_ = true;     // the leapfrog's update writes the state pass's fields (set_state_in_update)
   bool state_current_ = false;      // ... and the last one did, with no re-sort since: the next evaluation skips it
+  bool lagged_ = false;             // time.lagged_strain in effect (Numerics::lagged_strain_for)
   bool strain_lag_ready_ = false;   // time.lagged_strain: the last step's strain rates exist (else the strain pass)
   bool closures_in_update_ = true;  // time.lagged_strain: the update evaluates the closures (set_closures_in_update)
   bool closures_current_ = false;   // ... and the last one did (valid while state_current_)

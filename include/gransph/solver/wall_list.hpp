@@ -72,6 +72,15 @@ inline int auto_lanes(index_t n, int dim) {
   if (n >= 2097152u) return 1;
   return dim == 3 || n < 65536u ? 4 : 2;
 }
+/// Granular scenes' lanes: in 2D with the leapfrog, measured on the H100 (session 23, docs/performance.md: the loose
+/// column at 27.8 k, 55 k, 108 k and 221 k particles), 2 below 65 536 particles and 1 above with the lagged strain
+/// rate (whose rates pass, at 106 registers, loses 11 % at 108 k with a second lane, which must also sum the strain
+/// rates), 2 below 131 072 and 1 above without it; 4 lanes were slower than 2 at every size. Otherwise (the midpoint
+/// scheme, 3D: not measured again) auto_lanes' 2D rule, which the 3D two-phase slab confirmed (session 19).
+inline int auto_granular_lanes(index_t n, int dim, bool leapfrog, bool lagged_strain) {
+  if (dim == 2 && leapfrog) return n < (lagged_strain ? 65536u : 131072u) ? 2 : 1;
+  return auto_lanes(n, 2);
+}
 /// Whether the wall passes run over the wall list: it paid where walls are a few per cent of the particles (the 2D
 /// collapse) and cost 3.6 % where they are 40 % (SPHERIC's tank shell).
 inline bool auto_wall_list(index_t n, index_t walls) { return 4ull * walls <= n; }
