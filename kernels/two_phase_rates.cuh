@@ -25,7 +25,8 @@ namespace gransph::kernels {
 /// With kStrain (time.lagged_strain, leapfrog only) the pass also sums the strain pass's velocity gradients over the
 /// same walk, with the same terms in the same order (add_gradient_term), and writes their norms ||S_s|| (kStrain >= 1)
 /// and ||S_f|| (kStrain = 2: two-phase with turbulence) to strain_s/strain_f, for the next step's closures
-/// (GranularLaggedClosures): the strain pass's walk is then not needed after the first step.
+/// (GranularLaggedClosures): the strain pass's walk is then not needed after the first step. (Dry scenes: GranularWallsB
+/// rewrites the walls' rho~ between the two passes, so next to a wall the volumes, and the last bits, differ.)
 template <int D, bool TwoPhase, bool kSplit = false, int kStrain = 0>
 struct GranularRates {
   static_assert(kStrain >= 0 && kStrain <= 2, "kStrain: 0 (none), 1 (the solid's strain rate), 2 (and the fluid's)");

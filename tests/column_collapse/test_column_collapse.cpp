@@ -344,8 +344,16 @@ TEST(ColumnCollapse, LaggedStrainClosuresEqualTheStrainPass) {
   lag.rebuild_every_step = true;
   Solver a(built.scene.particles, built.scene.domain, built.scene.model, lag);
   EXPECT_FALSE(a.lagged_strain_ready());
+  // before a rates pass has filled them, a snapshot (a checkpoint) offers no lagged strain rates, and a solver made
+  // from it runs the strain pass first
+  a.refresh();
+  EXPECT_TRUE(a.snapshot().strain_s_prev.empty());
+  EXPECT_TRUE(a.snapshot().strain_f_prev.empty());
+  EXPECT_FALSE(Solver(a.snapshot(), built.scene.domain, built.scene.model, lag).lagged_strain_ready());
   for (int k = 0; k < 200; ++k) a.step();
   EXPECT_TRUE(a.lagged_strain_ready());
+  EXPECT_EQ(a.snapshot().strain_s_prev.size(), a.size());
+  EXPECT_TRUE(Solver(a.snapshot(), built.scene.domain, built.scene.model, lag).lagged_strain_ready());
   Numerics plain = lag;
   plain.lagged_strain = 0;
   Solver b(a.snapshot(), built.scene.domain, built.scene.model, plain);
@@ -391,6 +399,7 @@ TEST(ColumnCollapse, LaggedStrainFollowsTheLeapfrog) {
                 which, (unsigned long long)leap.steps, (unsigned long long)lagged.steps, leap.front, lagged.front,
                 leap.height, lagged.height, leap.p_min, leap.p_max, lagged.p_min, lagged.p_max, leap.solid_ke,
                 lagged.solid_ke);
+    EXPECT_NE(lagged.solid_ke, leap.solid_ke) << which;  // the option took effect (the closures lag by a step)
     EXPECT_NEAR(double(lagged.steps), double(leap.steps), 0.01 * double(leap.steps)) << which;
     EXPECT_NEAR(lagged.front, leap.front, 2e-4) << which;
     EXPECT_NEAR(lagged.height, leap.height, 2e-4) << which;

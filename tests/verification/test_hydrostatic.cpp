@@ -97,6 +97,35 @@ TEST(Hydrostatic, FixedDtCheckIntervalLeavesTheStateUnchanged) {
               b.dt_adaptive(), a.dt_adaptive());
 }
 
+// time.lagged_strain lags the strain-rate closures of granular scenes: "auto" (the default) leaves a single-phase scene
+// alone with either integrator, "on" is refused by name (also with the midpoint scheme, where validate() would point
+// at the integrator instead); numerics_from maps auto/on/off to -1/1/0.
+TEST(Hydrostatic, LaggedStrainIsRefusedBySinglePhaseScenes) {
+  ParamSet p;
+  declare_engine_parameters(p, 1.0, 0.1, 1.3);
+  EXPECT_EQ(numerics_from(p).lagged_strain, -1);
+  p.set_string("time.lagged_strain", "on");
+  EXPECT_EQ(numerics_from(p).lagged_strain, 1);
+  p.set_string("time.lagged_strain", "off");
+  EXPECT_EQ(numerics_from(p).lagged_strain, 0);
+  HydrostaticConfig c;
+  c.particles_deep = 12;
+  auto s = build_hydrostatic<2>(c);
+  for (const TimeIntegrator ti : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
+    Numerics n;
+    n.integrator = ti;
+    EXPECT_NO_THROW((FluidSolver<FluidFeatures<2>>(s.particles, s.domain, s.model, n)));  // auto
+    n.lagged_strain = 1;
+    try {
+      FluidSolver<FluidFeatures<2>> solver(s.particles, s.domain, s.model, n);
+      ADD_FAILURE() << "a single-phase scene accepted time.lagged_strain = on";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("time.lagged_strain applies to granular scenes"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 // Threads per particle must be a power of two: numerics_from refuses anything else and names the parameter.
 TEST(Hydrostatic, LaneCountsMustBePowersOfTwo) {
   ParamSet p;
@@ -110,6 +139,14 @@ TEST(Hydrostatic, LaneCountsMustBePowersOfTwo) {
   EXPECT_EQ(auto_lanes(1379293, 2), 2);
   EXPECT_EQ(auto_lanes(6744090, 2), 1);
   EXPECT_EQ(auto_lanes(1379293, 3), 4);  // 3D, ~256 neighbours: SPHERIC's fastest (session 18)
+  // The 2D granular leapfrog's own rule (session 23): 1 lane from 65 536 particles with the lagged strain, from
+  // 131 072 without it, else 2; the midpoint scheme and 3D keep auto_lanes' 2D rule.
+  EXPECT_EQ(auto_granular_lanes(27840, 2, true, true), 2);
+  EXPECT_EQ(auto_granular_lanes(108090, 2, true, true), 1);
+  EXPECT_EQ(auto_granular_lanes(108090, 2, true, false), 2);
+  EXPECT_EQ(auto_granular_lanes(221000, 2, true, false), 1);
+  EXPECT_EQ(auto_granular_lanes(27840, 2, false, false), 4);
+  EXPECT_EQ(auto_granular_lanes(278400, 3, true, true), 2);
   // The leapfrog's Euler interval by scene (time.verlet_euler_interval 0), or as given.
   EXPECT_EQ(numerics_from(p).verlet_euler_interval, 0);
   EXPECT_EQ(Numerics{}.euler_interval_for(false), 40);

@@ -228,10 +228,10 @@ class FluidSolver {
               const Numerics& numerics)
       : domain_(domain), model_(model), num_(numerics) {
     if (particles.size() == 0) throw std::invalid_argument("the scene has no particles");
-    numerics.validate();
-    if (numerics.lagged_strain > 0)
+    if (numerics.lagged_strain > 0)  // before validate(), whose message would point at the integrator
       throw std::invalid_argument("time.lagged_strain applies to granular scenes (it lags their strain-rate "
                                   "closures); this scene is single-phase and has none: set time.lagged_strain = auto");
+    numerics.validate();
     if (particles.size() >= (1u << 29)) throw std::invalid_argument("more than 2^29 particles");
     model_.eta2 = real(0.01) * model_.h * model_.h;
     const real cell = real(2) * model_.h * real(1.0 + num_.cell_skin);

@@ -360,7 +360,16 @@ class GranularSolver {
     evaluate();
   }
 
-  HostParticles<D> snapshot() const { return store_.download(); }
+  /// The state on the host (frames, checkpoints). The lagged strain rates only once a rates pass has filled them: a
+  /// checkpoint of a run that has not stepped yet must not offer zeros as the last step's strain rates.
+  HostParticles<D> snapshot() const {
+    HostParticles<D> h = store_.download();
+    if (!strain_lag_ready_) {
+      h.strain_s_prev.clear();
+      h.strain_f_prev.clear();
+    }
+    return h;
+  }
   /// Derived fields of the last evaluation, in the order of snapshot().
   std::vector<real> solid_fraction() const { return phi_s_.download(); }
   std::vector<real> solid_pressure() const { return p_s_.download(); }
