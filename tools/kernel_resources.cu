@@ -22,7 +22,8 @@ void instantiate_kernels(kernels::FluidRates<D> fr, kernels::EosPressure<D> eos,
                          kernels::GranularWallsB<D, true> wb, kernels::GranularVerletStep<D, true> gv,
                          kernels::TwoPhaseState<D> state, kernels::GranularRates<D, true, true, 2> rates_strain,
                          kernels::GranularLaggedClosures<D, true, true, true> lagged,
-                         kernels::GranularVerletStep<D, true, true, true, true> gv_closures) {
+                         kernels::GranularVerletStep<D, true, true, true, true> gv_closures,
+                         kernels::GranularWalls<D, true> walls) {
   parallel_for_lanes("fluid_rates", 1, 1, fr);
   parallel_for("eos_pressure", 1, eos);
   parallel_for_lanes("adami_wall_state", 1, 1, adami);
@@ -36,6 +37,7 @@ void instantiate_kernels(kernels::FluidRates<D> fr, kernels::EosPressure<D> eos,
   parallel_for_lanes("granular_rates_strain", 1, 1, rates_strain);  // time.lagged_strain's rates pass
   parallel_for("granular_lagged_closures", 1, lagged);
   parallel_for("granular_verlet_closures", 1, gv_closures);  // time.lagged_strain's update
+  parallel_for_lanes("granular_walls", 1, 1, walls);  // time.lagged_strain's walls, A and B in one walk
 }
 
 // Taking the specialisations' addresses instantiates them, and with them their kernels (the functors hold kernel

@@ -437,6 +437,32 @@ TEST(ColumnCollapse, LaggedStrainClosuresInTheUpdateGiveTheSameState) {
   EXPECT_TRUE(same_bits(a.solid_pressure(), b.solid_pressure()));
 }
 
+// time.lagged_strain: with the closures taken from the last rates pass, the neighbours' p_s is known before the walls'
+// pass A, so A and B run as one walk (kernels::GranularWalls): the same sums in the same order, so the same bits as the
+// two passes through 300 steps with rebuilds and a rising gate, the walls' own pressures included.
+TEST(ColumnCollapse, LaggedStrainWallsInOnePassGiveTheSameState) {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  c.gate_open_time = 10;  // a gate in the scene (lifted below, not removed)
+  auto built = build_column_collapse(c);
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  n.lagged_strain = 1;
+  Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
+  Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
+  b.set_walls_in_one_pass(false);
+  expect_same_with_rising_gate(a, b, built, "the walls' passes in one walk");
+  EXPECT_TRUE(same_bits(a.solid_pressure(), b.solid_pressure()));
+  EXPECT_TRUE(same_bits(a.shear_rate(), b.shear_rate()));
+  // the walls' extrapolated pressures are there to compare: the flume's bottom carries grains, its side water
+  const auto h = a.snapshot();
+  const auto ps = a.solid_pressure();
+  double wall_ps_max = 0;
+  for (std::size_t i = 0; i < h.size(); ++i)
+    if (h.type[i] == static_cast<std::uint8_t>(ParticleType::wall)) wall_ps_max = std::max(wall_ps_max, double(ps[i]));
+  EXPECT_GT(wall_ps_max, 10.0);
+}
+
 // time.lagged_strain is a leapfrog option of granular scenes, on by default there and off elsewhere; asked for with the
 // midpoint scheme it is refused by name.
 TEST(ColumnCollapse, LaggedStrainNeedsTheLeapfrog) {

@@ -125,6 +125,44 @@ TEST(DryCollapse, LaggedStrainClosuresEqualTheStrainPass) {
 
 // The dry solver's time step chosen on the device (Numerics::dt_on_device: no sound speed, c = the solid wave speed)
 // against the host's: the same dt at every step and the same state, through 400 steps of the collapse.
+
+// time.lagged_strain in a dry scene: the walls' passes A and B in one walk (kernels::GranularWalls) give the same bits
+// as the two passes through 300 steps with re-sorts; the dry walls' solid pressure and rho~ come from pass B's sums.
+TEST(DryCollapse, LaggedStrainWallsInOnePassGiveTheSameState) {
+  DryCollapseConfig c;
+  auto s = build_dry_collapse(c);
+  using Dry = GranularSolver<Features<2, Phases::dry_granular>>;
+  Numerics lag;
+  lag.integrator = TimeIntegrator::verlet;
+  lag.rebuild_every_step = true;
+  Dry a(s.particles, s.domain, s.model, lag, s.alpha_av);
+  Dry b(s.particles, s.domain, s.model, lag, s.alpha_av);
+  ASSERT_TRUE(a.lagged_strain());
+  b.set_walls_in_one_pass(false);
+  for (int k = 0; k < 300; ++k) {
+    a.step();
+    b.step();
+  }
+  a.refresh();
+  b.refresh();
+  const auto ha = a.snapshot(), hb = b.snapshot();
+  ASSERT_EQ(ha.size(), hb.size());
+  auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+  };
+  EXPECT_TRUE(same(ha.pos, hb.pos));
+  EXPECT_TRUE(same(ha.vel, hb.vel));
+  EXPECT_TRUE(same(ha.rho, hb.rho));
+  EXPECT_TRUE(same(a.solid_pressure(), b.solid_pressure()));
+  double wall_ps_max = 0;
+  const auto ps = a.solid_pressure();
+  for (std::size_t i = 0; i < ha.size(); ++i)
+    if (ha.type[i] == static_cast<std::uint8_t>(ParticleType::wall)) wall_ps_max = std::max(wall_ps_max, double(ps[i]));
+  EXPECT_GT(wall_ps_max, 0.0);  // the walls carry the grains' weight
+  double moved = 0;
+  for (std::size_t i = 0; i < ha.size(); ++i) moved = std::max(moved, double(norm(ha.vel[i])));
+  EXPECT_GT(moved, 1e-3);  // the collapse has started
+}
 TEST(DryCollapse, DtOnDeviceGivesTheSameState) {
   DryCollapseConfig c;
   auto s = build_dry_collapse(c);

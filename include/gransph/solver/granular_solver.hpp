@@ -79,6 +79,7 @@ class GranularSolver {
     lagged_ = num_.lagged_strain_for(true);
     if (lagged_) strain_lag_ready_ = store_.enable_lagged_strain(p, kLaggedFluidStrain);
     if (const char* e = std::getenv("GRANSPH_LAGGED_CLOSURES_IN_UPDATE"); e && *e) closures_in_update_ = *e != '0';
+    if (const char* e = std::getenv("GRANSPH_WALLS_IN_ONE_PASS"); e && *e) walls_in_one_pass_ = *e != '0';
     // A wall's row is read only by the wall passes (GranularWallsA/B), which skip wall neighbours: fluid-only rows
     // serve (Numerics::wall_rows_fluid_only); the strain, rates and implicit passes skip wall particles.
     nb_.configure(grid_, m_.h, num_.cell_skin, num_.rebuild_every_step, num_.neighbour_list,
@@ -208,6 +209,10 @@ class GranularSolver {
   /// it writes the state (kernels::GranularVerletStep's kLagged; default on; the environment's
   /// GRANSPH_LAGGED_CLOSURES_IN_UPDATE=0 turns it off, for A/B measurements), for the same-bits test.
   void set_closures_in_update(bool on) { closures_in_update_ = on; }
+  /// time.lagged_strain: whether the walls' passes A and B run as one walk once the closures need no strain pass
+  /// (kernels::GranularWalls; default on, the same bits; the environment's GRANSPH_WALLS_IN_ONE_PASS=0 turns it off
+  /// for A/B measurements).
+  void set_walls_in_one_pass(bool on) { walls_in_one_pass_ = on; }
   /// Iterations queued so far (>= implicit_iterations_total(); the excess did nothing).
   std::uint64_t implicit_iterations_queued() const { return cg_queued_iterations_; }
 
@@ -639,19 +644,31 @@ class GranularSolver {
       parallel_for("dry_state", n_, DryState{p, g, m_.rho_s});
     }
     const int L = num_.lanes;  // resolved from "auto" in the constructor
-    for_walls(walls_, num_, n_, "granular_walls_a", kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension, nl});
-    if (lagged_ && strain_lag_ready_) {  // the closures from the last step's rates pass: no walk here
+    if (lagged_ && strain_lag_ready_) {  // the closures from the last step's rates pass: no walk for them
       if (!closures_current)
         parallel_for("granular_lagged_closures", n_,
-                   kernels::GranularLaggedClosures<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{
-                       p, g, m_, store_.strain_s_prev.data(), store_.strain_f_prev.data()});
+                     kernels::GranularLaggedClosures<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{
+                         p, g, m_, store_.strain_s_prev.data(), store_.strain_f_prev.data()});
+      if constexpr (!kTwoPhase) parallel_for("dry_pressure", n_, DryPressure{p, g});
+      // The neighbours' p_s is known, so the walls' two passes are one walk (their order against the closures does
+      // not matter: the closures touch only non-walls, the walls' passes write only walls).
+      if (walls_in_one_pass_) {
+        for_walls(walls_, num_, n_, "granular_walls",
+                  kernels::GranularWalls<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension, nl});
+      } else {
+        for_walls(walls_, num_, n_, "granular_walls_a",
+                  kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension, nl});
+        for_walls(walls_, num_, n_, "granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_, nl});
+      }
     } else {
+      for_walls(walls_, num_, n_, "granular_walls_a",
+                kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension, nl});
       parallel_for_lanes("granular_strain", n_, L,
                          kernels::GranularStrain<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{p, g, grid_, cs, ce,
                                                                                                   m_, nl});
+      if constexpr (!kTwoPhase) parallel_for("dry_pressure", n_, DryPressure{p, g});
+      for_walls(walls_, num_, n_, "granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_, nl});
     }
-    if constexpr (!kTwoPhase) parallel_for("dry_pressure", n_, DryPressure{p, g});
-    for_walls(walls_, num_, n_, "granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_, nl});
     if (leapfrog() && lagged_) {  // ... and the strain rates summed for the next step's closures
       constexpr int kStrain = kLaggedFluidStrain ? 2 : 1;
       parallel_for_lanes("granular_rates", n_, L,
@@ -922,6 +939,7 @@ class GranularSolver {
   bool lagged_ = false;             // time.lagged_strain in effect (Numerics::lagged_strain_for)
   bool strain_lag_ready_ = false;   // time.lagged_strain: the last step's strain rates exist (else the strain pass)
   bool closures_in_update_ = true;  // time.lagged_strain: the update evaluates the closures (set_closures_in_update)
+  bool walls_in_one_pass_ = true;   // time.lagged_strain: GranularWalls instead of A and B (set_walls_in_one_pass)
   bool closures_current_ = false;   // ... and the last one did (valid while state_current_)
   /// time.lagged_strain also lags the fluid's strain rate where it is used: two-phase scenes with turbulence.
   static constexpr bool kLaggedFluidStrain = kTwoPhase && Feat::turbulence;
