@@ -19,6 +19,8 @@
 #            from runs/dense-verlet when carried; what it leaves in dense/runs.tar.gz continues it.
 #   deposit  the 3 mm deposit's hold under still water (water_variants.sh, dep-3mm, DEPOSIT_B's column_collapse), from
 #            waters/dep-3mm or the tracked state, for what is left of the budget; its state in deposit/waters.tar.gz.
+#            DEPOSIT_VARIANT: water_variants.sh's variant with extra arguments, e.g.
+#            "dep-3mm:--resume-changing,rheology.nu_max,--rheology.nu_max,100" (docs/stability.md, session 26).
 # Everything but summary.txt comes back in $OUT/parts.tar.gz.
 #   B=devbin/cc31 OLD=devbin/cc29 DENSE_B=devbin/cc29 BUDGET=560 validation/device/call_list_build.sh
 set -uo pipefail
@@ -91,7 +93,7 @@ for part in $PARTS; do
       [ -f waters/dep-3mm/checkpoint.h5 ] || { mkdir -p waters && tar xzf "${DEPOSIT_STATE:-validation/device/state/deposit-3mm-117.7s-session23.tar.gz}" -C waters; }
       left=$(( BUDGET - $(now) - 45 ))
       if [ "$left" -gt 30 ]; then
-        OUT="$OUT/deposit" B="${DEPOSIT_B:-$OLD}" SHARE=$left MPS=0 VARIANTS=dep-3mm validation/device/water_variants.sh > res/deposit.log 2>&1
+        OUT="$OUT/deposit" B="${DEPOSIT_B:-$OLD}" SHARE=$left MPS=0 VARIANTS="${DEPOSIT_VARIANT:-dep-3mm}" validation/device/water_variants.sh > res/deposit.log 2>&1
         log "deposit rc $?"
         cat "$OUT/deposit/waters-summary.txt" >> "$OUT/summary.txt" 2>/dev/null
       else
