@@ -196,3 +196,40 @@ TEST(StaticBed, LeapfrogRefusesTheImplicitViscosity) {
     }
   }
 }
+
+// The dt's maxima count mixture particles only: a wall's slot keeps the squared solid wave speed that a mixture
+// particle left there before a re-sort (the closures skip walls), and it must not set the dt. Before the fix the wall
+// below gave its stale 1e6 m^2/s^2.
+TEST(StaticBed, DtMaximaSkipWallSlots) {
+  using Solver = GranularSolver<Features<2, Phases::two_phase, false, true>>;
+  std::vector<Vec<2, real>> pos(2), vel(2), vel_s(2), acc(2), acc_s(2);
+  std::vector<real> rho(2, real(1000)), mass(2, real(1e-3)), pressure(2, real(0)), phi_s{real(0.55), real(0)},
+      rho_f(2, real(1000)), eta_f(2, real(0.012)), nu_dt(2, real(0)), sound2{real(4), real(1e6)};
+  std::vector<std::uint8_t> type{static_cast<std::uint8_t>(ParticleType::fluid),
+                                 static_cast<std::uint8_t>(ParticleType::wall)};
+  vel[0][0] = real(0.1);
+  vel[1][0] = real(5);  // a wall's velocity does not count either
+  ParticleView<2> p{};
+  p.n = 2;
+  p.pos = pos.data();
+  p.vel = vel.data();
+  p.rho = rho.data();
+  p.mass = mass.data();
+  p.pressure = pressure.data();
+  p.type = type.data();
+  p.acc = acc.data();
+  p.vel_s = vel_s.data();
+  kernels::GranularView<2> g{};
+  g.phi_s = phi_s.data();
+  g.rho_f = rho_f.data();
+  g.eta_f = eta_f.data();
+  g.sound2 = sound2.data();
+  g.nu_dt = nu_dt.data();
+  g.acc_s = acc_s.data();
+  const Solver::DtMaxima f{p, g, real(2500), false};
+  const auto m = MaxOf<4>()(f(0), f(1));
+  EXPECT_DOUBLE_EQ(m.v[3], 4.0);  // the mixture particle's, not the wall slot's 1e6
+  EXPECT_NEAR(m.v[0], 0.01, 1e-8);
+  const auto w = f(1);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(w.v[k], 0.0) << k;
+}

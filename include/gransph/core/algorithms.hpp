@@ -143,6 +143,12 @@ template <class E>
 static __global__ void epilogue_kernel(E epilogue) {
   epilogue(0);
 }
+/// The most blocks parallel_for_lanes_then_reduce_into fuses: its last block combines one partial per block of the
+/// launch, 128 threads reading them one after another (64 each at this cap, a few µs of L2 latency at worst), while
+/// the rest of the GPU idles. The standalone reduction caps its grid at reduce_blocks(); SPHERIC's rates launch
+/// (1.4 M particles, 4 lanes) would have ~43 000 partials, ~340 serial reads per thread, more than the ~20 µs dt pass
+/// it replaces. Above the cap the update and the reduction are two calls. Not measured (docs/performance.md).
+constexpr unsigned long long kMaxFusedPartials = 8192;
 /// One block of parallel_for_lanes_then_reduce_into: the team launch of parallel_for_lanes (block kBlock), then lane
 /// 0 of each team reduces f(i) of what its team's update(i, lanes) left; partials and the last block as in
 /// reduce_one_pass_kernel. Every thread reaches the block's barriers (those out of range contribute init).
@@ -331,19 +337,21 @@ void update_and_reduce_into(const char* name, index_t n, const U& update, const 
 /// that updated index i then reduces f(i). So f(i) may read what update(i) wrote, but nothing that the update of
 /// another index writes. Max-like reductions (whose result does not depend on the order) give the same bits as the
 /// two calls; a sum would not. With Thrust's reductions or the two-kernel form (GRANSPH_THRUST_REDUCE=1,
-/// GRANSPH_TWO_PASS_REDUCE=1), and on the CPU, it is the two calls.
+/// GRANSPH_TWO_PASS_REDUCE=1), on the CPU, and where the launch has more than kMaxFusedPartials blocks, it is the
+/// two calls.
 template <class T, class U, class F, class Op, class E = NoEpilogue>
 void parallel_for_lanes_then_reduce_into(const char* name, index_t n, int lanes, const U& update, const F& f, T init,
                                          Op op, T* out, const E& epilogue = E{}) {
 #if defined(GRANSPH_BACKEND_CUDA)
-  if (n > 0 && !detail::thrust_reductions() && !detail::two_pass_reductions()) {
+  constexpr int block = detail::kBlock;
+  const unsigned long long threads = static_cast<unsigned long long>(n) * static_cast<unsigned>(lanes > 0 ? lanes : 1);
+  const unsigned long long blocks = (threads + block - 1) / block;
+  if (n > 0 && blocks <= detail::kMaxFusedPartials && !detail::thrust_reductions() && !detail::two_pass_reductions()) {
     profile::Scope prof(name);
     if (!valid_lane_count(lanes))
       throw BackendError(std::string("kernel '") + name + "': " + std::to_string(lanes) +
                          " lanes per particle; a team must be a power of two from 1 to 32");
-    constexpr int block = detail::kBlock;
-    const unsigned long long threads = static_cast<unsigned long long>(n) * static_cast<unsigned>(lanes);
-    const unsigned grid = static_cast<unsigned>((threads + block - 1) / block);
+    const unsigned grid = static_cast<unsigned>(blocks);
     auto& alloc = detail::temp_allocator();
     T* partial = reinterpret_cast<T*>(alloc.allocate(static_cast<std::ptrdiff_t>(grid * sizeof(T))));
     if constexpr (detail::min_blocks_of<U>::value > 0)

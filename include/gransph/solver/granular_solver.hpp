@@ -545,9 +545,15 @@ class GranularSolver {
       return nu;
     }
   };
+  /// Mixture particles only, as the other maxima: a wall's slot keeps what a mixture particle left there before a
+  /// re-sort (the closures skip walls), which must not set the dt.
   struct MaxSound2 {
+    ParticleView<D> p;
     kernels::GranularView<D> g;
-    GRANSPH_HD double operator()(index_t i) const { return double(g.sound2[i]); }
+    GRANSPH_HD double operator()(index_t i) const {
+      if (p.type[i] != static_cast<std::uint8_t>(ParticleType::fluid)) return 0.0;
+      return double(g.sound2[i]);
+    }
   };
   /// {max |u|^2 of either phase, max |a|^2 of either phase, max nu, max solid wave speed^2}, for the time step.
   struct DtMaxima {
@@ -564,7 +570,7 @@ class GranularSolver {
       if (vs > m.v[0] || vs != vs) m.v[0] = vs;
       m.v[1] = MaxAcc{p, g, acc_diss, acc_s_diss}(i);
       m.v[2] = MaxNu{p, g, rho_s, implicit_fluid}(i);
-      m.v[3] = MaxSound2{g}(i);
+      m.v[3] = MaxSound2{p, g}(i);
       return m;
     }
   };
