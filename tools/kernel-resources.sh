@@ -4,14 +4,15 @@
 # bytes (default 40: the executor's own frame; more means a local object was put in local memory) or that spills;
 # with STRICT=1 a mark makes it exit 1. FluidRates spills by design: its launch bounds cap it at 64 registers
 # (min_blocks_of, docs/performance.md session 13).
-#   tools/kernel-resources.sh            # in the repository; GENERATED=dir of gransph/config.hpp if not build*/generated
+#   tools/kernel-resources.sh            # in the repository; GENERATED=dir of gransph/config.hpp if not
+#                                      build*/generated or build/<preset>/generated
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 NVCC="${NVCC:-$(command -v nvcc || echo /usr/local/cuda/bin/nvcc)}"
 [ -x "$NVCC" ] || { echo "kernel-resources: nvcc not found" >&2; exit 2; }
 gen="${GENERATED:-}"
 if [ -z "$gen" ]; then
-  found=$(ls -d "$root"/build*/generated/gransph 2>/dev/null | head -1)
+  found=$(ls -d "$root"/build*/generated/gransph "$root"/build/*/generated/gransph 2>/dev/null | head -1)
   [ -n "$found" ] && gen=$(dirname "$found")
 fi
 [ -n "$gen" ] && [ -d "$gen/gransph" ] || { echo "kernel-resources: no generated headers (configure a build first, or set GENERATED)" >&2; exit 2; }
