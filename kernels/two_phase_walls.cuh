@@ -99,18 +99,21 @@ struct WallSolidPressureSums {
   }
 };
 
-/// Pass A (before the strain pass): the ghost velocities and, two-phase, the wall's fluid pressure (WallGhostSums).
-/// All the wall passes skip non-wall particles; the solver runs them over its wall list with a team of lanes per
-/// wall, or over all particles (for_walls in wall_list.hpp).
-template <int D, bool TwoPhase>
-struct GranularWallsA {
+/// One walk of a wall's non-wall neighbours, summing pass A's terms (kGhosts: WallGhostSums) and/or pass B's
+/// (kSolidPressure: WallSolidPressureSums, over the solid-bearing neighbours), then writing what each gives. With both,
+/// the same sums in the same order as the two passes apart, so the same bits. All the wall passes skip non-wall
+/// particles; the solver runs them over its wall list with a team of lanes per wall, or over all particles
+/// (for_walls in wall_list.hpp).
+template <int D, bool TwoPhase, bool kGhosts, bool kSolidPressure>
+struct GranularWallWalk {
+  static_assert(kGhosts || kSolidPressure, "a wall pass sums pass A's terms, pass B's, or both");
   ParticleView<D> p;
   GranularView<D> g;
   CellGrid<D, real> grid;
   const index_t* cell_start;
   const index_t* cell_end;
   GranularModel<D> m;
-  bool no_tension;
+  bool no_tension;           ///< pass A: the wall's fluid pressure floored at p_background
   NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
   GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
     constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
@@ -118,73 +121,39 @@ struct GranularWallsA {
     const SmoothingKernel<D, real> W(m.kernel, m.h);
     const real s = W.support();
     WallGhostSums<D, TwoPhase> ghost;
-    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
-                          [&](index_t b, const Vec<D, real>& r, real r2) {
-                            if (p.type[b] == kWall) return;
-                            ghost.add(p, g, b, r, W.W(sqrt(r2)));
-                          });
-    ghost.write(p, g, m, no_tension, a, L);
-  }
-};
-
-/// Pass B (after the strain pass, which gives the neighbours' p_s): the wall solid pressure (WallSolidPressureSums).
-template <int D, bool TwoPhase>
-struct GranularWallsB {
-  ParticleView<D> p;
-  GranularView<D> g;
-  CellGrid<D, real> grid;
-  const index_t* cell_start;
-  const index_t* cell_end;
-  GranularModel<D> m;
-  NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
-  GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
-    constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
-    if (p.type[a] != kWall) return;
-    const SmoothingKernel<D, real> W(m.kernel, m.h);
-    const real s = W.support();
     WallSolidPressureSums<D, TwoPhase> solid;
     for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
                           [&](index_t b, const Vec<D, real>& r, real r2) {
                             if (p.type[b] == kWall) return;
-                            const real phi = g.phi_s[b];
-                            if (!(phi > m.phi_tiny)) return;
-                            solid.add(p, g, m, b, r, phi, W.W(sqrt(r2)));
+                            if constexpr (kGhosts) {
+                              const real w = W.W(sqrt(r2));
+                              ghost.add(p, g, b, r, w);
+                              if constexpr (kSolidPressure) {
+                                const real phi = g.phi_s[b];
+                                if (phi > m.phi_tiny) solid.add(p, g, m, b, r, phi, w);
+                              }
+                            } else {  // pass B alone: the kernel only where a neighbour carries grains
+                              const real phi = g.phi_s[b];
+                              if (!(phi > m.phi_tiny)) return;
+                              solid.add(p, g, m, b, r, phi, W.W(sqrt(r2)));
+                            }
                           });
-    solid.write(p, g, m, a, L);
+    if constexpr (kGhosts) ghost.write(p, g, m, no_tension, a, L);
+    if constexpr (kSolidPressure) solid.write(p, g, m, a, L);
   }
 };
+
+/// Pass A (before the strain pass): the ghost velocities and, two-phase, the wall's fluid pressure.
+template <int D, bool TwoPhase>
+struct GranularWallsA : GranularWallWalk<D, TwoPhase, true, false> {};
+
+/// Pass B (after the strain pass, which gives the neighbours' p_s): the wall solid pressure.
+template <int D, bool TwoPhase>
+struct GranularWallsB : GranularWallWalk<D, TwoPhase, false, true> {};
 
 /// Passes A and B in one walk, where the neighbours' p_s is known before pass A (time.lagged_strain: the closures
-/// take the last rates pass's strain rates, so no strain pass comes between). The same sums in the same order as the
-/// two passes, so the same bits; one walk of each wall's neighbours instead of two.
+/// take the last rates pass's strain rates, so no strain pass comes between).
 template <int D, bool TwoPhase>
-struct GranularWalls {
-  ParticleView<D> p;
-  GranularView<D> g;
-  CellGrid<D, real> grid;
-  const index_t* cell_start;
-  const index_t* cell_end;
-  GranularModel<D> m;
-  bool no_tension;
-  NeighbourListView list{};  ///< Verlet lists (neighbour_list.hpp), or none: the loop walks the cells
-  GRANSPH_HD void operator()(index_t a, const Lanes& L) const {
-    constexpr std::uint8_t kWall = static_cast<std::uint8_t>(ParticleType::wall);
-    if (p.type[a] != kWall) return;
-    const SmoothingKernel<D, real> W(m.kernel, m.h);
-    const real s = W.support();
-    WallGhostSums<D, TwoPhase> ghost;
-    WallSolidPressureSums<D, TwoPhase> solid;
-    for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
-                          [&](index_t b, const Vec<D, real>& r, real r2) {
-                            if (p.type[b] == kWall) return;
-                            const real w = W.W(sqrt(r2));
-                            ghost.add(p, g, b, r, w);
-                            const real phi = g.phi_s[b];
-                            if (phi > m.phi_tiny) solid.add(p, g, m, b, r, phi, w);
-                          });
-    ghost.write(p, g, m, no_tension, a, L);
-    solid.write(p, g, m, a, L);
-  }
-};
+struct GranularWalls : GranularWallWalk<D, TwoPhase, true, true> {};
 
 }  // namespace gransph::kernels

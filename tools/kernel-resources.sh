@@ -12,7 +12,7 @@ NVCC="${NVCC:-$(command -v nvcc || echo /usr/local/cuda/bin/nvcc)}"
 [ -x "$NVCC" ] || { echo "kernel-resources: nvcc not found" >&2; exit 2; }
 gen="${GENERATED:-}"
 if [ -z "$gen" ]; then
-  found=$(ls -d "$root"/build*/generated/gransph "$root"/build/*/generated/gransph 2>/dev/null | head -1)
+  found=$(ls -d "$root"/build*/generated/gransph "$root"/build/*/generated/gransph 2>/dev/null | head -1 || true)
   [ -n "$found" ] && gen=$(dirname "$found")
 fi
 [ -n "$gen" ] && [ -d "$gen/gransph" ] || { echo "kernel-resources: no generated headers (configure a build first, or set GENERATED)" >&2; exit 2; }

@@ -664,6 +664,10 @@ class GranularSolver {
       parallel_for("dry_state", n_, DryState{p, g, m_.rho_s});
     }
     const int L = num_.lanes;  // resolved from "auto" in the constructor
+    // The walls' passes (kernels::GranularWallWalk: A, B, or both in one walk) take the same arguments.
+    const auto walls = [&](const char* name, auto pass) {
+      for_walls(walls_, num_, n_, name, decltype(pass){p, g, grid_, cs, ce, m_, num_.wall_no_tension, nl});
+    };
     if (lagged_ && strain_lag_ready_) {  // the closures from the last step's rates pass: no walk for them
       if (!closures_current)
         parallel_for("granular_lagged_closures", n_,
@@ -673,21 +677,18 @@ class GranularSolver {
       // The neighbours' p_s is known, so the walls' two passes are one walk (their order against the closures does
       // not matter: the closures touch only non-walls, the walls' passes write only walls).
       if (walls_in_one_pass_) {
-        for_walls(walls_, num_, n_, "granular_walls",
-                  kernels::GranularWalls<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension, nl});
+        walls("granular_walls", kernels::GranularWalls<D, kTwoPhase>{});
       } else {
-        for_walls(walls_, num_, n_, "granular_walls_a",
-                  kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension, nl});
-        for_walls(walls_, num_, n_, "granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_, nl});
+        walls("granular_walls_a", kernels::GranularWallsA<D, kTwoPhase>{});
+        walls("granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{});
       }
     } else {
-      for_walls(walls_, num_, n_, "granular_walls_a",
-                kernels::GranularWallsA<D, kTwoPhase>{p, g, grid_, cs, ce, m_, num_.wall_no_tension, nl});
+      walls("granular_walls_a", kernels::GranularWallsA<D, kTwoPhase>{});
       parallel_for_lanes("granular_strain", n_, L,
                          kernels::GranularStrain<D, kTwoPhase, Feat::turbulence, Feat::dilatancy>{p, g, grid_, cs, ce,
                                                                                                   m_, nl});
       if constexpr (!kTwoPhase) parallel_for("dry_pressure", n_, DryPressure{p, g});
-      for_walls(walls_, num_, n_, "granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{p, g, grid_, cs, ce, m_, nl});
+      walls("granular_walls_b", kernels::GranularWallsB<D, kTwoPhase>{});
     }
     if (leapfrog() && lagged_) {  // ... and the strain rates summed for the next step's closures
       constexpr int kStrain = kLaggedFluidStrain ? 2 : 1;
