@@ -148,6 +148,25 @@ void expect_same_with_rising_gate(Solver& a, Solver& b, const Built& built, cons
   expect_same_state(a, b, what);
   EXPECT_TRUE(same_bits(a.solid_fraction(), b.solid_fraction())) << what;
 }
+
+/// expect_same_with_rising_gate for two leapfrog solvers of the loose column at 6 mm with a gate (time.lagged_strain
+/// as given), `b` changed by `tweak` before the run; `after(a, b)` then compares more of their end states.
+template <class Tweak, class After>
+void expect_leapfrog_variant_same(int lagged_strain, const char* what, const Tweak& tweak, const After& after) {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  c.gate_open_time = 10;  // a gate in the scene (lifted by the run, not removed)
+  auto built = build_column_collapse(c);
+  ASSERT_GT(built.gate_last, built.gate_first);
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  n.lagged_strain = lagged_strain;
+  Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
+  Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
+  tweak(b);
+  expect_same_with_rising_gate(a, b, built, what);
+  after(a, b);
+}
 }  // namespace
 
 TEST(ColumnCollapse, StaticBehindTheGateThenCollapses) {
@@ -305,17 +324,9 @@ TEST(ColumnCollapse, PairRecordsGiveTheSameState) {
 // (set_wall_velocity changes the walls' records). The pressures are compared after refresh(), as output sees them
 // (the update has already written the next level's).
 TEST(ColumnCollapse, LeapfrogStateWrittenByTheUpdateGivesTheSameState) {
-  auto c = ColumnCollapseConfig::paper("loose");
-  c.dp = 6e-3;
-  c.gate_open_time = 10;  // a gate in the scene (lifted below, not removed)
-  auto built = build_column_collapse(c);
-  ASSERT_GT(built.gate_last, built.gate_first);
-  Numerics n;
-  n.integrator = TimeIntegrator::verlet;
-  Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
-  Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
-  b.set_state_in_update(false);
-  expect_same_with_rising_gate(a, b, built, "state written by the update");
+  expect_leapfrog_variant_same(
+      Numerics{}.lagged_strain, "state written by the update", [](Solver& b) { b.set_state_in_update(false); },
+      [](Solver&, Solver&) {});
 }
 
 /// Values of `v` (in the order of the snapshot `h`) put in the order of the particle ids; `mixture_only`: the walls'
@@ -422,45 +433,32 @@ TEST(ColumnCollapse, LaggedStrainFollowsTheLeapfrog) {
 // evaluation skips GranularLaggedClosures unless a re-sort came between: the same bits as with the pass, through 300
 // steps with rebuilds and a gate that starts to rise at step 50.
 TEST(ColumnCollapse, LaggedStrainClosuresInTheUpdateGiveTheSameState) {
-  auto c = ColumnCollapseConfig::paper("loose");
-  c.dp = 6e-3;
-  c.gate_open_time = 10;  // a gate in the scene (lifted below, not removed)
-  auto built = build_column_collapse(c);
-  Numerics n;
-  n.integrator = TimeIntegrator::verlet;
-  n.lagged_strain = 1;
-  Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
-  Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
-  b.set_closures_in_update(false);
-  expect_same_with_rising_gate(a, b, built, "closures evaluated by the update");
-  EXPECT_TRUE(same_bits(a.shear_rate(), b.shear_rate()));
-  EXPECT_TRUE(same_bits(a.solid_pressure(), b.solid_pressure()));
+  expect_leapfrog_variant_same(
+      1, "closures evaluated by the update", [](Solver& b) { b.set_closures_in_update(false); },
+      [](Solver& a, Solver& b) {
+        EXPECT_TRUE(same_bits(a.shear_rate(), b.shear_rate()));
+        EXPECT_TRUE(same_bits(a.solid_pressure(), b.solid_pressure()));
+      });
 }
 
 // time.lagged_strain: with the closures taken from the last rates pass, the neighbours' p_s is known before the walls'
 // pass A, so A and B run as one walk (kernels::GranularWalls): the same sums in the same order, so the same bits as the
 // two passes through 300 steps with rebuilds and a rising gate, the walls' own pressures included.
 TEST(ColumnCollapse, LaggedStrainWallsInOnePassGiveTheSameState) {
-  auto c = ColumnCollapseConfig::paper("loose");
-  c.dp = 6e-3;
-  c.gate_open_time = 10;  // a gate in the scene (lifted below, not removed)
-  auto built = build_column_collapse(c);
-  Numerics n;
-  n.integrator = TimeIntegrator::verlet;
-  n.lagged_strain = 1;
-  Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
-  Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
-  b.set_walls_in_one_pass(false);
-  expect_same_with_rising_gate(a, b, built, "the walls' passes in one walk");
-  EXPECT_TRUE(same_bits(a.solid_pressure(), b.solid_pressure()));
-  EXPECT_TRUE(same_bits(a.shear_rate(), b.shear_rate()));
-  // the walls' extrapolated pressures are there to compare: the flume's bottom carries grains, its side water
-  const auto h = a.snapshot();
-  const auto ps = a.solid_pressure();
-  double wall_ps_max = 0;
-  for (std::size_t i = 0; i < h.size(); ++i)
-    if (h.type[i] == static_cast<std::uint8_t>(ParticleType::wall)) wall_ps_max = std::max(wall_ps_max, double(ps[i]));
-  EXPECT_GT(wall_ps_max, 10.0);
+  expect_leapfrog_variant_same(
+      1, "the walls' passes in one walk", [](Solver& b) { b.set_walls_in_one_pass(false); },
+      [](Solver& a, Solver& b) {
+        EXPECT_TRUE(same_bits(a.solid_pressure(), b.solid_pressure()));
+        EXPECT_TRUE(same_bits(a.shear_rate(), b.shear_rate()));
+        // the walls' extrapolated pressures are there to compare: the flume's bottom carries grains, its side water
+        const auto h = a.snapshot();
+        const auto ps = a.solid_pressure();
+        double wall_ps_max = 0;
+        for (std::size_t i = 0; i < h.size(); ++i)
+          if (h.type[i] == static_cast<std::uint8_t>(ParticleType::wall))
+            wall_ps_max = std::max(wall_ps_max, double(ps[i]));
+        EXPECT_GT(wall_ps_max, 10.0);
+      });
 }
 
 // time.lagged_strain is a leapfrog option of granular scenes, on by default there and off elsewhere; asked for with the
