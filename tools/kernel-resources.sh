@@ -40,8 +40,7 @@ for line in open(sys.argv[1]):
             flags = "".join(re.findall(r"L[bi](\d+)E", k.group(3)))
             over = stack > int(sys.argv[2]) or spill > 0
             bad += over
-            label = k.group(1) + ("+reduce" if "lanes_then_reduce" in name else "")  # a reduction in its kernel
-            print(f"{label:20s} {k.group(2)}D {flags:4s} registers {r.group(1):>3s}  stack {stack:>4d} B"
+            print(f"{k.group(1):20s} {k.group(2)}D {flags:4s} registers {r.group(1):>3s}  stack {stack:>4d} B"
                   f"  spills {spill:>3d} B{'  <-- over' if over else ''}")
         name = None
 sys.exit(1 if bad and sys.argv[3] == "1" else 0)

@@ -12,8 +12,6 @@
 #include "two_phase_verlet.cuh"
 #include "two_phase_walls.cuh"
 #include "verlet_integrate.cuh"
-#include "gransph/solver/fluid_solver.hpp"
-#include "gransph/solver/granular_solver.hpp"
 
 namespace gransph {
 
@@ -25,11 +23,7 @@ void instantiate_kernels(kernels::FluidRates<D> fr, kernels::EosPressure<D> eos,
                          kernels::TwoPhaseState<D> state, kernels::GranularRates<D, true, true, 2> rates_strain,
                          kernels::GranularLaggedClosures<D, true, true, true> lagged,
                          kernels::GranularVerletStep<D, true, true, true, true> gv_closures,
-                         kernels::GranularWalls<D, true> walls,
-                         typename GranularSolver<Features<D, Phases::two_phase, true, true>>::DtMaxima dt_maxima,
-                         ChooseStepOnDevice<4> dt_choice,
-                         typename FluidSolver<FluidFeatures<D>>::DtMaxima fluid_dt_maxima,
-                         ChooseStepOnDevice<2> fluid_dt_choice, kernels::FluidRates<D, true> fr_split) {
+                         kernels::GranularWalls<D, true> walls) {
   parallel_for_lanes("fluid_rates", 1, 1, fr);
   parallel_for("eos_pressure", 1, eos);
   parallel_for_lanes("adami_wall_state", 1, 1, adami);
@@ -44,13 +38,6 @@ void instantiate_kernels(kernels::FluidRates<D> fr, kernels::EosPressure<D> eos,
   parallel_for("granular_lagged_closures", 1, lagged);
   parallel_for("granular_verlet_closures", 1, gv_closures);  // time.lagged_strain's update
   parallel_for_lanes("granular_walls", 1, 1, walls);  // time.lagged_strain's walls, A and B in one walk
-  // the leapfrog's rates pass with the dt reduction in its kernel (gpu.dt_in_rates)
-  parallel_for_lanes_then_reduce_into("granular_rates_dt", 1, 1, rates_strain, dt_maxima, Maxima<4>::filled(0),
-                                      MaxOf<4>(), static_cast<Maxima<4>*>(nullptr), dt_choice);
-  // the single-phase leapfrog's rates pass, alone and with the dt reduction in its kernel
-  parallel_for_lanes("fluid_rates_split", 1, 1, fr_split);
-  parallel_for_lanes_then_reduce_into("fluid_rates_dt", 1, 1, fr_split, fluid_dt_maxima, Maxima<2>::filled(0),
-                                      MaxOf<2>(), static_cast<Maxima<2>*>(nullptr), fluid_dt_choice);
 }
 
 // Taking the specialisations' addresses instantiates them, and with them their kernels (the functors hold kernel

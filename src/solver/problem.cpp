@@ -68,9 +68,6 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
   p.add_bool("gpu.fused_end_reduction", false,
              "with gpu.dt_on_device: run the end-of-step check (watchdog, neighbour skin, largest speeds) inside the "
              "update's kernel instead of as a pass of its own (the same values; see docs/performance.md)");
-  p.add_bool("gpu.dt_in_rates", true,
-             "with gpu.dt_on_device: reduce the time step's maxima inside the rates pass's kernel "
-             "instead of in a pass of its own (the same dt; see docs/performance.md)");
   p.add_int("gpu.lanes", 0, "-",
             "GPU threads per particle in the neighbour loops (1, 2, 4 ... 32: a team shares the loop; 0 = by size: 4 "
             "below 65 536 particles, 2 below 2 097 152 (3D: 4), else 1; ignored on the CPU; see docs/performance.md)",
@@ -140,7 +137,6 @@ Numerics numerics_from(const ParamSet& p) {
   n.pair_records = p.boolean("gpu.pair_records");
   n.dt_on_device = p.boolean("gpu.dt_on_device");
   n.fused_end_reduction = p.boolean("gpu.fused_end_reduction");
-  n.dt_in_rates = p.boolean("gpu.dt_in_rates");
   auto check_lanes = [](const char* key, int value, bool zero_is_auto) {
     if (zero_is_auto && value == 0) return;
     if (!valid_lane_count(value))

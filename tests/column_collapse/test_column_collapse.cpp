@@ -534,46 +534,6 @@ TEST(ColumnCollapse, FusedEndOfStepReductionGivesTheSameState) {
   }
 }
 
-// The dt reduction inside the rates pass's kernel (Numerics::dt_in_rates, parallel_for_lanes_then_reduce_into)
-// against its own pass, with both integrators and with a fixed dt (whose check steps alternate with steps that do not
-// reduce): 300 steps of the loose column give the same dt and the same bits; a dt below dt_min stops the run with the
-// dt pass's message and the state of the step's start.
-TEST(ColumnCollapse, DtReductionInTheRatesPassGivesTheSameState) {
-  for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
-    for (double fixed : {0.0, 2e-5}) {
-      Numerics with, without;
-      with.integrator = without.integrator = integrator;
-      with.dt_on_device = without.dt_on_device = true;
-      with.fixed_dt = without.fixed_dt = fixed;
-      with.dt_in_rates = true;
-      without.dt_in_rates = false;
-      expect_same_steps(with, without, integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint");
-    }
-  }
-  std::string messages[2];
-  for (bool in_rates : {false, true}) {
-    auto c = ColumnCollapseConfig::paper("loose");
-    c.dp = 6e-3;
-    auto built = build_column_collapse(c);
-    Numerics num;
-    num.integrator = TimeIntegrator::verlet;
-    num.dt_in_rates = in_rates;
-    num.dt_min = 1.0;  // far above the column's dt
-    Solver t(built.scene.particles, built.scene.domain, built.scene.model, num);
-    const auto before = by_id(t.snapshot());
-    try {
-      t.step();
-      ADD_FAILURE() << "no NumericalError for dt below dt_min";
-    } catch (const NumericalError& e) {
-      messages[in_rates] = e.what();
-    }
-    EXPECT_EQ(t.steps(), 0u);
-    EXPECT_TRUE(same_bits(by_id(t.snapshot()).pos, before.pos));
-  }
-  EXPECT_NE(messages[1].find("time step collapsed"), std::string::npos) << messages[1];
-  EXPECT_EQ(messages[0], messages[1]);
-}
-
 // The time step chosen on the device (Numerics::dt_on_device) against the host's: the loose column through 300
 // adaptive steps (and a fixed dt, whose check steps alternate with host-side steps) gives the same bits and the same
 // dt; a dt below dt_min stops both ways with the same message and the state of the step's start.

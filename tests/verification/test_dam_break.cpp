@@ -241,29 +241,6 @@ TEST(DamBreak, FusedEndOfStepReductionGivesTheSameState) {
   }
 }
 
-// The dt reduction inside the rates pass's kernel (Numerics::dt_in_rates, parallel_for_lanes_then_reduce_into)
-// against its own pass: the same maxima, so the same dt at every step and the same bits, with both integrators, both
-// wall models (the surge's) and a fixed dt whose check steps alternate with steps that do not reduce.
-TEST(DamBreak, DtReductionInTheRatesPassGivesTheSameState) {
-  for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
-    for (double fixed : {0.0, 3e-4}) {
-      Numerics with, without;
-      with.integrator = without.integrator = integrator;
-      with.dt_on_device = without.dt_on_device = true;
-      with.fixed_dt = without.fixed_dt = fixed;
-      with.dt_in_rates = true;
-      without.dt_in_rates = false;
-      expect_same_surge(with, without, [](auto& a, auto& b) {
-        EXPECT_EQ(a.time(), b.time());
-        EXPECT_EQ(a.dt(), b.dt());
-        EXPECT_EQ(a.dt_adaptive(), b.dt_adaptive());
-        EXPECT_EQ(a.dt_limit(), b.dt_limit());
-        EXPECT_GT(a.neighbour_builds(), 1u);
-      });
-    }
-  }
-}
-
 // The leapfrog (time.integrator = verlet) keeps its level n - 1 and the lagged dissipative rates through the sorts;
 // with it too, the dt chosen on the device and the packed records leave the surge the same to the bit.
 TEST(DamBreak, VerletDtOnDeviceAndPairRecordsGiveTheSameState) {

@@ -63,9 +63,9 @@ inline int reduce_blocks(index_t n) {
   const long long b = (static_cast<long long>(n) + kReduceBlock - 1) / kReduceBlock;
   return static_cast<int>(b < 1 ? 1 : (b > kReduceMaxBlocks ? kReduceMaxBlocks : b));
 }
-template <class T, class Op, int Block = kReduceBlock>
+template <class T, class Op>
 __device__ void reduce_block_in_shared(T* s, Op op) {
-  for (int w = Block / 2; w > 0; w >>= 1) {
+  for (int w = kReduceBlock / 2; w > 0; w >>= 1) {
     if (static_cast<int>(threadIdx.x) < w) s[threadIdx.x] = op(s[threadIdx.x], s[threadIdx.x + w]);
     __syncthreads();
   }
@@ -105,13 +105,13 @@ static __global__ void __launch_bounds__(kReduceBlock) reduce_partials_kernel(in
 /// The block's final step, shared by both forms: the m partials combined in a fixed order (thread i takes i,
 /// i + kReduceBlock, ..., then the tree in shared memory), written to *out by thread 0, which then runs the
 /// epilogue. The partials are read from L2: in the one-pass form other blocks of the running kernel wrote them.
-template <class T, class Op, class E, int Block = kReduceBlock>
+template <class T, class Op, class E>
 __device__ void combine_partials(int m, const T* partial, T init, Op op, T* s, T* out, const E& epilogue) {
   T acc = init;
-  for (int i = threadIdx.x; i < m; i += Block) acc = op(acc, load_from_l2(partial + i));
+  for (int i = threadIdx.x; i < m; i += kReduceBlock) acc = op(acc, load_from_l2(partial + i));
   s[threadIdx.x] = acc;
   __syncthreads();
-  reduce_block_in_shared<T, Op, Block>(s, op);
+  reduce_block_in_shared(s, op);
   if (threadIdx.x == 0) {
     *out = s[0];
     epilogue(0);
@@ -142,46 +142,6 @@ static __global__ void __launch_bounds__(kReduceBlock) reduce_one_pass_kernel(in
 template <class E>
 static __global__ void epilogue_kernel(E epilogue) {
   epilogue(0);
-}
-/// The most blocks parallel_for_lanes_then_reduce_into fuses: its last block combines one partial per block of the
-/// launch, 128 threads reading them one after another (64 each at this cap, a few µs of L2 latency at worst), while
-/// the rest of the GPU idles. The standalone reduction caps its grid at reduce_blocks(); SPHERIC's rates launch
-/// (1.4 M particles, 4 lanes) would have ~43 000 partials, ~340 serial reads per thread, more than the ~20 µs dt pass
-/// it replaces. Above the cap the update and the reduction are two calls. Not measured (docs/performance.md).
-constexpr unsigned long long kMaxFusedPartials = 8192;
-/// One block of parallel_for_lanes_then_reduce_into: the team launch of parallel_for_lanes (block kBlock), then lane
-/// 0 of each team reduces f(i) of what its team's update(i, lanes) left; partials and the last block as in
-/// reduce_one_pass_kernel. Every thread reaches the block's barriers (those out of range contribute init).
-template <class U, class T, class F, class Op, class E>
-__device__ __forceinline__ void lanes_then_reduce_body(index_t n, int L, const U& update, const F& f, T init, Op op,
-                                                       T* partial, T* out, const E& epilogue) {
-  __shared__ T s[kBlock];
-  __shared__ bool last;
-  for_each_index_lanes_body(n, L, update);
-  const unsigned long long t = static_cast<unsigned long long>(blockIdx.x) * blockDim.x + threadIdx.x;
-  const unsigned long long i = t / static_cast<unsigned>(L);
-  s[threadIdx.x] = i < n && t % static_cast<unsigned>(L) == 0 ? f(static_cast<index_t>(i)) : init;
-  __syncthreads();
-  reduce_block_in_shared<T, Op, kBlock>(s, op);
-  if (threadIdx.x == 0) {
-    partial[blockIdx.x] = s[0];
-    __threadfence();  // the partial is visible device-wide before the ticket says so
-    last = atomicAdd(&reduce_ticket, 1u) == gridDim.x - 1;
-  }
-  __syncthreads();  // also: every thread has read s[0] above before combine_partials reuses s
-  if (!last) return;
-  if (threadIdx.x == 0) reduce_ticket = 0;
-  combine_partials<T, Op, E, kBlock>(static_cast<int>(gridDim.x), partial, init, op, s, out, epilogue);
-}
-template <class U, class T, class F, class Op, class E>
-static __global__ void lanes_then_reduce_kernel(index_t n, int L, U update, F f, T init, Op op, T* partial, T* out,
-                                                E epilogue) {
-  lanes_then_reduce_body(n, L, update, f, init, op, partial, out, epilogue);
-}
-template <int MinBlocks, class U, class T, class F, class Op, class E>
-static __global__ void __launch_bounds__(kBlock, MinBlocks)
-    lanes_then_reduce_kernel_bounded(index_t n, int L, U update, F f, T init, Op op, T* partial, T* out, E epilogue) {
-  lanes_then_reduce_body(n, L, update, f, init, op, partial, out, epilogue);
 }
 /// Whether the reductions use Thrust (GRANSPH_THRUST_REDUCE=1 in the environment: for A/B measurements) instead of
 /// the kernels above.
@@ -329,42 +289,6 @@ void update_and_reduce_into(const char* name, index_t n, const U& update, const 
   }
 #endif
   parallel_for(name, n, update);
-  transform_reduce_index_into(n, f, init, op, out, epilogue);
-}
-
-/// parallel_for_lanes(name, n, lanes, update) followed by transform_reduce_index_into(n, f, ...): the same results,
-/// and on the GPU in one kernel, the update's own launch (its block size and launch bounds), where lane 0 of the team
-/// that updated index i then reduces f(i). So f(i) may read what update(i) wrote, but nothing that the update of
-/// another index writes. Max-like reductions (whose result does not depend on the order) give the same bits as the
-/// two calls; a sum would not. With Thrust's reductions or the two-kernel form (GRANSPH_THRUST_REDUCE=1,
-/// GRANSPH_TWO_PASS_REDUCE=1), on the CPU, and where the launch has more than kMaxFusedPartials blocks, it is the
-/// two calls.
-template <class T, class U, class F, class Op, class E = NoEpilogue>
-void parallel_for_lanes_then_reduce_into(const char* name, index_t n, int lanes, const U& update, const F& f, T init,
-                                         Op op, T* out, const E& epilogue = E{}) {
-#if defined(GRANSPH_BACKEND_CUDA)
-  constexpr int block = detail::kBlock;
-  const unsigned long long threads = static_cast<unsigned long long>(n) * static_cast<unsigned>(lanes > 0 ? lanes : 1);
-  const unsigned long long blocks = (threads + block - 1) / block;
-  if (n > 0 && blocks <= detail::kMaxFusedPartials && !detail::thrust_reductions() && !detail::two_pass_reductions()) {
-    profile::Scope prof(name);
-    if (!valid_lane_count(lanes))
-      throw BackendError(std::string("kernel '") + name + "': " + std::to_string(lanes) +
-                         " lanes per particle; a team must be a power of two from 1 to 32");
-    const unsigned grid = static_cast<unsigned>(blocks);
-    auto& alloc = detail::temp_allocator();
-    T* partial = reinterpret_cast<T*>(alloc.allocate(static_cast<std::ptrdiff_t>(grid * sizeof(T))));
-    if constexpr (detail::min_blocks_of<U>::value > 0)
-      detail::lanes_then_reduce_kernel_bounded<detail::min_blocks_of<U>::value>
-          <<<grid, block>>>(n, lanes, update, f, init, op, partial, out, epilogue);
-    else
-      detail::lanes_then_reduce_kernel<<<grid, block>>>(n, lanes, update, f, init, op, partial, out, epilogue);
-    alloc.deallocate(reinterpret_cast<char*>(partial), grid * sizeof(T));  // its next user is queued after this
-    detail::check_launch(name);
-    return;
-  }
-#endif
-  parallel_for_lanes(name, n, lanes, update);
   transform_reduce_index_into(n, f, init, op, out, epilogue);
 }
 

@@ -87,11 +87,6 @@ struct Numerics {
   /// A/B of docs/performance.md: on one binary it made no difference on the H100 (SPHERIC, the 2D dam break: 0.0 %;
   /// the 2D collapse, leapfrog or midpoint: the fused form 0.3 to 1.4 % slower), so it is off by default (session 18).
   bool fused_end_reduction = false;
-  /// With the dt on the device: the dt reduction (and the choice in its last block) runs inside the rates pass's
-  /// kernel, by the lane that has just written each particle's accelerations
-  /// (parallel_for_lanes_then_reduce_into), instead of as a pass of its own; the same maxima, so the same dt (session
-  /// 24; see docs/performance.md).
-  bool dt_in_rates = true;
 
   /// The skin rule's margin (skin_margin_steps, or by the integrator when it is negative).
   double skin_margin_for(TimeIntegrator i) const {
@@ -265,9 +260,8 @@ class FluidSolver {
       leapfrog_step();
       return;
     }
-    const bool dt_in_rates = dt_reduction_in_rates();
-    compute_rates(dt_in_rates);
-    choose_dt(dt_in_rates);
+    compute_rates();
+    choose_dt();
     const bool dyn = model_.wall_model == WallModel::dynamic;
     auto v = store_.view();
     {
@@ -523,21 +517,7 @@ class FluidSolver {
                                            nb_.wall_rows_fluid_only()});
     }
   }
-  /// The rates pass, and with `dt_in_rates` the dt reduction and its choice in the same kernel (DtMaxima reads only
-  /// the particle's own fields, which its team has just written).
-  template <class Rates>
-  void rates_pass(const Rates& rates, bool dt_in_rates) {
-    if (dt_in_rates) {
-      parallel_for_lanes_then_reduce_into("fluid_rates", n_, num_.lanes, rates,
-                                          DtMaxima{store_.view(), store_.acc_diss.data()}, Maxima<2>::filled(0),
-                                          MaxOf<2>(), record_.dt_maxima(), device_dt_choice());
-    } else {
-      parallel_for_lanes("fluid_rates", n_, num_.lanes, rates);
-    }
-  }
-  /// The fluid's rates; `dt_in_rates`: the rates pass also reduces the dt's maxima and chooses the dt on the device
-  /// (dt_reduction_in_rates(); choose_dt(true) then only takes note).
-  void compute_rates(bool dt_in_rates = false) {
+  void compute_rates() {
     profile::Scope prof("stage:rates");
     if (records_current_) {  // the last leapfrog update did EosPressure's work: the Adami walls' state only
       update_wall_state();
@@ -546,15 +526,15 @@ class FluidSolver {
       update_pressure();
     }
     if (leapfrog()) {  // the dissipative rates apart, for the leapfrog's lag
-      rates_pass(kernels::FluidRates<D, true>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_,
-                                              pair_.data(), nb_.list(), store_.acc_diss.data(),
-                                              store_.drho_diss.data()},
-                 dt_in_rates);
+      parallel_for_lanes("fluid_rates", n_, num_.lanes,
+                         kernels::FluidRates<D, true>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_,
+                                                      pair_.data(), nb_.list(), store_.acc_diss.data(),
+                                                      store_.drho_diss.data()});
       return;
     }
-    rates_pass(kernels::FluidRates<D>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_, pair_.data(),
-                                      nb_.list()},
-               dt_in_rates);
+    parallel_for_lanes("fluid_rates", n_, num_.lanes,
+                       kernels::FluidRates<D>{store_.view(), grid_, nb_.cell_start(), nb_.cell_end(), model_,
+                                              pair_.data(), nb_.list()});
   }
   /// One leapfrog step (kernels/verlet_integrate.cuh): one rates evaluation, then one update; a forward Euler
   /// step at every step number that is a multiple of Numerics::euler_interval_for(), and where there is no level
@@ -562,9 +542,8 @@ class FluidSolver {
   /// keep level n - 1 (HostParticles::vel_prev ...), so a resumed run is bit-identical to the uninterrupted one.
   void leapfrog_step() {
     const double dt_prev = dt_;  // the last step's dt: choose_dt() overwrites dt_ on the host path
-    const bool dt_in_rates = dt_reduction_in_rates();
-    compute_rates(dt_in_rates);
-    choose_dt(dt_in_rates);
+    compute_rates();
+    choose_dt();
     const bool euler = num_.leapfrog_euler(steps_, leapfrog_has_prev_, dt_prev, false);
     auto v = store_.view();
     const kernels::VerletStep<D> update{v, store_.vel0.data(), store_.rho0.data(), store_.rho_carry_prev.data(),
@@ -589,18 +568,7 @@ class FluidSolver {
   }
   /// The dt of this step: on the host (fixed dt between check steps, or Numerics::dt_on_device off), or left on the
   /// device in the step record (the stages read it there; end_of_step() reads it back).
-  /// The dt's choice on the device from the reduced maxima in the step record.
-  ChooseStepOnDevice<2> device_dt_choice() {
-    return ChooseStepOnDevice<2>{record_.data(), num_.dt_rule(), double(model_.h), double(model_.eos.c0),
-                                 double(model_.nu)};
-  }
-  /// Whether this step's dt reduction (and its choice) runs in the rates pass's kernel (Numerics::dt_in_rates): with
-  /// the dt on the device, where the step reduces at all (not a fixed-dt step between checks).
-  bool dt_reduction_in_rates() const {
-    return num_.dt_in_rates && num_.dt_on_device && !num_.skip_dt_reduction(steps_, dt_adaptive_);
-  }
-  /// The step's dt. `reduced_in_rates`: the rates pass has already reduced the maxima and chosen it on the device.
-  void choose_dt(bool reduced_in_rates = false) {
+  void choose_dt() {
     dt_on_device_ = false;
     if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps
       dt_ = num_.fixed_dt;
@@ -608,14 +576,11 @@ class FluidSolver {
       return;
     }
     profile::Scope prof("stage:dt");
-    if (reduced_in_rates) {
-      dt_on_device_ = true;
-      return;
-    }
     if (num_.dt_on_device) {
       // The choice runs in the reduction's last block (its epilogue): no launch of its own.
-      transform_reduce_index_into(n_, DtMaxima{store_.view(), store_.acc_diss.data()}, Maxima<2>::filled(0),
-                                  MaxOf<2>(), record_.dt_maxima(), device_dt_choice());
+      transform_reduce_index_into(n_, DtMaxima{store_.view(), store_.acc_diss.data()}, Maxima<2>::filled(0), MaxOf<2>(), record_.dt_maxima(),
+                                  ChooseStepOnDevice<2>{record_.data(), num_.dt_rule(), double(model_.h),
+                                                        double(model_.eos.c0), double(model_.nu)});
       dt_on_device_ = true;
       return;
     }

@@ -139,9 +139,8 @@ class GranularSolver {
       return;
     }
     if (nb_.due()) rebuild_neighbours();
-    const bool dt_in_rates = dt_reduction_in_rates();
-    evaluate(dt_in_rates);
-    choose_dt(dt_in_rates);
+    evaluate();
+    choose_dt();
     stage(0.5, 0);
     evaluate();
     // With the dt on the device and gpu.fused_end_reduction (never with an implicit solve, which changes the state
@@ -631,20 +630,7 @@ class GranularSolver {
     walls_.update(store_.view().type, n_);
     // Derived fields are recomputed by evaluate(); the solid-velocity ghosts too.
   }
-  /// The rates pass, and with `dt_in_rates` the dt reduction and its choice in the same kernel (dt_maxima(): it reads
-  /// only the particle's own fields, which its team has just written).
-  template <class Rates>
-  void rates_pass(int lanes, const Rates& rates, bool dt_in_rates) {
-    if (dt_in_rates) {
-      parallel_for_lanes_then_reduce_into("granular_rates", n_, lanes, rates, dt_maxima(), Maxima<4>::filled(0),
-                                          MaxOf<4>(), record_.dt_maxima(), device_dt_choice());
-    } else {
-      parallel_for_lanes("granular_rates", n_, lanes, rates);
-    }
-  }
-  /// Rates pass and dt reduction: `dt_in_rates`, the rates pass also reduces the dt's maxima and chooses the dt on
-  /// the device (dt_reduction_in_rates(); choose_dt(true) then only takes note).
-  void evaluate(bool dt_in_rates = false) {
+  void evaluate() {
     profile::Scope prof("stage:rates");
     auto p = store_.view();
     auto g = view();
@@ -692,22 +678,20 @@ class GranularSolver {
     }
     if (leapfrog() && lagged_) {  // ... and the strain rates summed for the next step's closures
       constexpr int kStrain = kLaggedFluidStrain ? 2 : 1;
-      rates_pass(L,
-                 kernels::GranularRates<D, kTwoPhase, true, kStrain>{
-                     p, g, grid_, cs, ce, m_, alpha_av_, nl, store_.acc_diss.data(), store_.acc_s_diss.data(),
-                     store_.drho_diss.data(), store_.strain_s.data(), store_.strain_f.data()},
-                 dt_in_rates);
+      parallel_for_lanes("granular_rates", n_, L,
+                         kernels::GranularRates<D, kTwoPhase, true, kStrain>{
+                             p, g, grid_, cs, ce, m_, alpha_av_, nl, store_.acc_diss.data(), store_.acc_s_diss.data(),
+                             store_.drho_diss.data(), store_.strain_s.data(), store_.strain_f.data()});
       return;
     }
     if (leapfrog()) {  // the dissipative rates apart, for the leapfrog's lag
-      rates_pass(L,
-                 kernels::GranularRates<D, kTwoPhase, true>{p, g, grid_, cs, ce, m_, alpha_av_, nl,
-                                                            store_.acc_diss.data(), store_.acc_s_diss.data(),
-                                                            store_.drho_diss.data()},
-                 dt_in_rates);
+      parallel_for_lanes("granular_rates", n_, L,
+                         kernels::GranularRates<D, kTwoPhase, true>{p, g, grid_, cs, ce, m_, alpha_av_, nl,
+                                                                    store_.acc_diss.data(), store_.acc_s_diss.data(),
+                                                                    store_.drho_diss.data()});
       return;
     }
-    rates_pass(L, kernels::GranularRates<D, kTwoPhase>{p, g, grid_, cs, ce, m_, alpha_av_, nl}, dt_in_rates);
+    parallel_for_lanes("granular_rates", n_, L, kernels::GranularRates<D, kTwoPhase>{p, g, grid_, cs, ce, m_, alpha_av_, nl});
   }
 
  public:
@@ -737,9 +721,8 @@ class GranularSolver {
   void leapfrog_step() {
     const double dt_prev = dt_;  // the last step's dt: choose_dt() overwrites dt_ on the host path
     if (nb_.due()) rebuild_neighbours();
-    const bool dt_in_rates = dt_reduction_in_rates();
-    evaluate(dt_in_rates);
-    choose_dt(dt_in_rates);
+    evaluate();
+    choose_dt();
     const bool euler = num_.leapfrog_euler(steps_, leapfrog_has_prev_, dt_prev, true);
     const bool reduced = num_.fused_end(dt_on_device_);  // (the leapfrog has no implicit solve)
     const kernels::GranularLeapfrogView<D> l{store_.vel0.data(),          store_.vel_s0.data(),
@@ -810,26 +793,7 @@ class GranularSolver {
   /// The dt of this step: on the host (fixed dt between check steps, Numerics::dt_on_device off, or an implicit
   /// viscosity, whose solves need it on the host before the end of the step), or left on the device in the step
   /// record (the stages read it there; end_of_step() reads it back).
-  /// The per-particle maxima the dt is chosen from (reads only particle i's fields).
-  DtMaxima dt_maxima() {
-    return DtMaxima{store_.view(), view(), m_.rho_s, m_.implicit_fluid_viscosity,
-                    leapfrog() ? store_.acc_diss.data() : nullptr,
-                    leapfrog() && kTwoPhase ? store_.acc_s_diss.data() : nullptr};
-  }
-  /// The dt's choice on the device from the reduced maxima in the step record.
-  ChooseStepOnDevice<4> device_dt_choice() {
-    return ChooseStepOnDevice<4>{record_.data(), num_.dt_rule(), double(m_.h), kTwoPhase ? double(m_.eos.c0) : 0.0,
-                                 0.0};
-  }
-  /// Whether this step's dt reduction (and its choice) runs in the rates pass's kernel: with the dt on the device,
-  /// where the step reduces at all (not a fixed-dt step between checks), with no implicit solve (whose dt is on the
-  /// host); gpu.dt_in_rates (default on; off: the reduction is a pass of its own, for A/B measurements).
-  bool dt_reduction_in_rates() const {
-    return num_.dt_in_rates && num_.dt_on_device && !implicit_solve_after_corrector() &&
-           !num_.skip_dt_reduction(steps_, dt_adaptive_);
-  }
-  /// The step's dt. `reduced_in_rates`: the rates pass has already reduced the maxima and chosen it on the device.
-  void choose_dt(bool reduced_in_rates = false) {
+  void choose_dt() {
     dt_on_device_ = false;
     if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps
       dt_ = num_.fixed_dt;
@@ -837,15 +801,14 @@ class GranularSolver {
       return;
     }
     profile::Scope prof("stage:dt");
-    if (reduced_in_rates) {
-      dt_on_device_ = true;
-      return;
-    }
-    const DtMaxima maxima = dt_maxima();
+    const DtMaxima maxima{store_.view(), view(), m_.rho_s, m_.implicit_fluid_viscosity,
+                          leapfrog() ? store_.acc_diss.data() : nullptr,
+                          leapfrog() && kTwoPhase ? store_.acc_s_diss.data() : nullptr};
     if (num_.dt_on_device && !implicit_solve_after_corrector()) {
       // The choice runs in the reduction's last block (its epilogue): no launch of its own.
       transform_reduce_index_into(n_, maxima, Maxima<4>::filled(0), MaxOf<4>(), record_.dt_maxima(),
-                                  device_dt_choice());
+                                  ChooseStepOnDevice<4>{record_.data(), num_.dt_rule(), double(m_.h),
+                                                        kTwoPhase ? double(m_.eos.c0) : 0.0, 0.0});
       dt_on_device_ = true;
       return;
     }
