@@ -1,1 +1,1 @@
-gransph_add_test(test_sph test_smoothing_kernels.cpp)
+gransph_add_test(test_sph test_smoothing_kernels.cpp test_viscous_operator.cpp)
