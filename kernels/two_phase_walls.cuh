@@ -125,18 +125,12 @@ struct GranularWallWalk {
     for_each_neighbour_of(grid, cell_start, cell_end, list, p.pos, a, s * s, L,
                           [&](index_t b, const Vec<D, real>& r, real r2) {
                             if (p.type[b] == kWall) return;
-                            if constexpr (kGhosts) {
-                              const real w = W.W(sqrt(r2));
-                              ghost.add(p, g, b, r, w);
-                              if constexpr (kSolidPressure) {
-                                const real phi = g.phi_s[b];
-                                if (phi > m.phi_tiny) solid.add(p, g, m, b, r, phi, w);
-                              }
-                            } else {  // pass B alone: the kernel only where a neighbour carries grains
-                              const real phi = g.phi_s[b];
-                              if (!(phi > m.phi_tiny)) return;
-                              solid.add(p, g, m, b, r, phi, W.W(sqrt(r2)));
-                            }
+                            const real phi = kSolidPressure ? g.phi_s[b] : real(0);
+                            const bool grains = kSolidPressure && phi > m.phi_tiny;
+                            if (!kGhosts && !grains) return;  // pass B alone: W only where there are grains
+                            const real w = W.W(sqrt(r2));
+                            if constexpr (kGhosts) ghost.add(p, g, b, r, w);
+                            if (grains) solid.add(p, g, m, b, r, phi, w);
                           });
     if constexpr (kGhosts) ghost.write(p, g, m, no_tension, a, L);
     if constexpr (kSolidPressure) solid.write(p, g, m, a, L);
