@@ -578,7 +578,8 @@ class FluidSolver {
     profile::Scope prof("stage:dt");
     if (num_.dt_on_device) {
       // The choice runs in the reduction's last block (its epilogue): no launch of its own.
-      transform_reduce_index_into(n_, DtMaxima{store_.view(), store_.acc_diss.data()}, Maxima<2>::filled(0), MaxOf<2>(), record_.dt_maxima(),
+      transform_reduce_index_into(n_, DtMaxima{store_.view(), store_.acc_diss.data()}, Maxima<2>::filled(0),
+                                  MaxOf<2>(), record_.dt_maxima(),
                                   ChooseStepOnDevice<2>{record_.data(), num_.dt_rule(), double(model_.h),
                                                         double(model_.eos.c0), double(model_.nu)});
       dt_on_device_ = true;

@@ -691,7 +691,8 @@ class GranularSolver {
                                                                     store_.drho_diss.data()});
       return;
     }
-    parallel_for_lanes("granular_rates", n_, L, kernels::GranularRates<D, kTwoPhase>{p, g, grid_, cs, ce, m_, alpha_av_, nl});
+    parallel_for_lanes("granular_rates", n_, L,
+                       kernels::GranularRates<D, kTwoPhase>{p, g, grid_, cs, ce, m_, alpha_av_, nl});
   }
 
  public:
