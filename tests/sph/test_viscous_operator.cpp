@@ -17,6 +17,12 @@
 using namespace gransph;
 
 namespace {
+/// A g, or A^T g with `transpose`.
+Vec<2, double> times(const double A[2][2], const Vec<2, double>& g, bool transpose) {
+  Vec<2, double> v;
+  for (int i = 0; i < 2; ++i) v[i] = transpose ? A[0][i] * g[0] + A[1][i] * g[1] : A[i][0] * g[0] + A[i][1] * g[1];
+  return v;
+}
 /// The discrete shear term at a lattice particle at the origin (2D, Wendland, h = 1.5 dp): u_b = A x_b and
 /// eta_b = eta0 + g . x_b.
 Vec<2, double> morris_sum(const double A[2][2], double eta0, const Vec<2, double>& g) {
@@ -33,19 +39,13 @@ Vec<2, double> morris_sum(const double A[2][2], double eta0, const Vec<2, double
       xb[1] = j * dp;
       const double r = norm(xb);
       if (r >= K.support()) continue;
-      Vec<2, double> ub;  // u_a = 0 at the origin
-      ub[0] = A[0][0] * xb[0] + A[0][1] * xb[1];
-      ub[1] = A[1][0] * xb[0] + A[1][1] * xb[1];
+      const Vec<2, double> ub = times(A, xb, false);  // u_a = 0 at the origin
       const double eta_b = eta0 + dot(g, xb);
-      const double eta_ab = static_cast<double>(kernels::solid_pair_eta(static_cast<real>(eta0), static_cast<real>(eta_b)));
+      const double eta_ab =
+          static_cast<double>(kernels::solid_pair_eta(static_cast<real>(eta0), static_cast<real>(eta_b)));
       sum = sum + (Vec<2, double>::zero() - ub) * (V * eta_ab * K.F(r));
     }
   return sum;
-}
-Vec<2, double> times(const double A[2][2], const Vec<2, double>& g, bool transpose) {
-  Vec<2, double> v;
-  for (int i = 0; i < 2; ++i) v[i] = transpose ? A[0][i] * g[0] + A[1][i] * g[1] : A[i][0] * g[0] + A[i][1] * g[1];
-  return v;
 }
 }  // namespace
 
