@@ -68,6 +68,11 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
   p.add_bool("gpu.fused_end_reduction", false,
              "with gpu.dt_on_device: run the end-of-step check (watchdog, neighbour skin, largest speeds) inside the "
              "update's kernel instead of as a pass of its own (the same values; see docs/performance.md)");
+  p.add_bool("gpu.end_check_in_dt", true,
+             "granular scenes, with gpu.dt_on_device: run the end-of-step check (watchdog, neighbour skin) of each step "
+             "inside the next step's dt reduction, one pass per step fewer (the same dt; a failure still stops the run "
+             "at the step that made it; the rebuild decision comes one step later with that step's motion added; not "
+             "with gpu.fused_end_reduction or a fixed dt checked every few steps; see docs/performance.md)");
   p.add_int("gpu.lanes", 0, "-",
             "GPU threads per particle in the neighbour loops (1, 2, 4 ... 32: a team shares the loop; 0 = by size: 4 "
             "below 65 536 particles, 2 below 2 097 152 (3D: 4), else 1; ignored on the CPU; see docs/performance.md)",
@@ -137,6 +142,7 @@ Numerics numerics_from(const ParamSet& p) {
   n.pair_records = p.boolean("gpu.pair_records");
   n.dt_on_device = p.boolean("gpu.dt_on_device");
   n.fused_end_reduction = p.boolean("gpu.fused_end_reduction");
+  n.end_check_in_dt = p.boolean("gpu.end_check_in_dt");
   auto check_lanes = [](const char* key, int value, bool zero_is_auto) {
     if (zero_is_auto && value == 0) return;
     if (!valid_lane_count(value))

@@ -29,6 +29,7 @@ set(GRANSPH_CLI_CASES
     collapse_resume
     collapse_resume_verlet
     collapse_resume_lagged_strain
+    collapse_resume_end_check_in_dt
     resume_vtp
     spheric_smoke)
 

@@ -213,8 +213,8 @@ class CliCase(unittest.TestCase):
             self.check((p.decode() if isinstance(p, bytes) else p) == problem, f"{f}: problem {p!r}")
             n = int(h.attrs["particles"])
             for name in h.attrs["field_names"]:
-                if str(name if isinstance(name, str) else name.decode()).startswith("series_"):
-                    continue  # output history kept for --resume: rows x columns
+                if str(name if isinstance(name, str) else name.decode()).startswith(("series_", "solver_")):
+                    continue  # output history kept for --resume (rows x columns), the solver's scalars
                 name = name.decode() if isinstance(name, bytes) else str(name)
                 self.check(name in h["fields"] and h["fields"][name].shape[0] == n,
                            f"{f}: field {name} missing or not {n} long")
@@ -594,13 +594,22 @@ class CliCase(unittest.TestCase):
         self.expect_collapse_resume(["--time.integrator", "verlet", "--time.verlet_euler_interval", "40",
                                      "--time.lagged_strain", "on"])
 
-    def expect_collapse_resume(self, extra):
+    def test_collapse_resume_end_check_in_dt(self):
+        """gpu.end_check_in_dt (the default where the dt is chosen on the device at every step, here a fixed dt
+        checked at every step): the rebuild decision that the last step before the checkpoint made from the state
+        before it is in the checkpoint (solver_neighbour_rebuild_due), so the resumed run rebuilds where the
+        uninterrupted one does and is bit-identical to it; with both integrators."""
+        for extra in ([], ["--time.integrator", "verlet", "--time.verlet_euler_interval", "40"]):
+            self.expect_collapse_resume(["--time.fixed_dt_check_interval", "1", "--sph.cell_skin", "0.01"] + extra,
+                                        tag="v" if extra else "m")
+
+    def expect_collapse_resume(self, extra, tag=""):
         if h5py is None:
             raise unittest.SkipTest("h5py")
         common = ["--scene.dp", "0.008", "--scene.flume_length", "0.3", "--time.fixed_dt", "2e-5",
                   "--output.frame_interval", "0.01", "--output.probe_interval", "0.002",
                   "--output.checkpoint_interval", "0", "--measure.profile_times", "0,0.005,0.02"] + extra
-        a, b = self.cwd / "ca", self.cwd / "cb"
+        a, b = self.cwd / ("ca" + tag), self.cwd / ("cb" + tag)
         self.check_rc(self.run_bin("column_collapse", *common, "--time.end", "0.02", "-o", a), 0)
         self.check_rc(self.run_bin("column_collapse", *common, "--time.end", "0.01", "-o", b), 0)
         r = self.run_bin("column_collapse", *common, "--time.end", "0.02", "-o", b, "--resume")

@@ -530,6 +530,7 @@ TEST(ColumnCollapse, FusedEndOfStepReductionGivesTheSameState) {
     with.dt_on_device = without.dt_on_device = true;
     with.fused_end_reduction = true;
     without.fused_end_reduction = false;
+    without.end_check_in_dt = false;  // the check of the step's own state at its end, as the fused form has it
     expect_same_steps(with, without, integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint");
   }
 }
@@ -542,6 +543,7 @@ TEST(ColumnCollapse, DtOnDeviceGivesTheSameState) {
     Numerics with, without;
     with.dt_on_device = true;
     without.dt_on_device = false;
+    with.end_check_in_dt = false;  // the host path checks each state at its step's end (EndCheckInDt* below)
     with.fixed_dt = without.fixed_dt = fixed;
     expect_same_steps(with, without, fixed > 0 ? "fixed dt" : "adaptive dt");
   }
@@ -571,6 +573,118 @@ TEST(ColumnCollapse, DtOnDeviceGivesTheSameState) {
     EXPECT_TRUE(same_bits(after.solid_volume, start.solid_volume));
   }
   EXPECT_EQ(messages[0], messages[1]);
+}
+
+// Numerics::end_check_in_dt: the end-of-step check of step n in step n + 1's dt reduction. Where the cell lists are
+// rebuilt at every step (no skin decision to lag) it changes nothing: with both integrators, 300 steps of the loose
+// column give the same dt at every step and the same bits as the check in its own pass.
+TEST(ColumnCollapse, EndCheckInDtGivesTheSameStateWhenRebuildingEveryStep) {
+  for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
+    Numerics with, without;
+    with.integrator = without.integrator = integrator;
+    with.rebuild_every_step = without.rebuild_every_step = true;
+    with.end_check_in_dt = true;
+    without.end_check_in_dt = false;
+    expect_same_steps(with, without, integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint");
+  }
+}
+
+/// The largest displacement of a solver's particles from the positions of its last neighbour build.
+double largest_displacement(const Solver& s) {
+  const auto h = s.snapshot();
+  const auto ref = s.neighbour_reference();
+  double d2 = 0;
+  for (std::size_t i = 0; i < h.size(); ++i) d2 = std::max(d2, double(norm2(s.domain().displacement(h.pos[i], ref[i]))));
+  return std::sqrt(d2);
+}
+
+// Numerics::end_check_in_dt with the skin rule: the decision for step n + 2 comes from the state of step n, its reach
+// adding a bound on step n + 1's motion. So whenever a step is to run on the lists as they are (no rebuild due), no
+// particle has moved more than the threshold h skin from where they were built, at every one of 300 steps of the
+// collapsing column with both integrators, with a thin skin (0.005) so that there are many decisions (a failure would
+// mean pairs the lists miss). The price is a few rebuilds more than the check in its own pass makes: at most 1.5x as
+// many here.
+TEST(ColumnCollapse, EndCheckInDtKeepsTheListsValid) {
+  for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
+    const char* what = integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint";
+    auto c = ColumnCollapseConfig::paper("loose");
+    c.dp = 6e-3;
+    auto built = build_column_collapse(c);
+    Numerics with, without;
+    with.integrator = without.integrator = integrator;
+    with.cell_skin = without.cell_skin = 0.005;  // a thin skin: many rebuild decisions in 300 steps
+    without.end_check_in_dt = false;
+    Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
+    Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
+    double worst = 0;
+    int checked = 0;
+    for (int k = 0; k < 300; ++k) {
+      a.step();
+      b.step();
+      ASSERT_TRUE(a.end_check_deferred()) << what;
+      ASSERT_FALSE(b.end_check_deferred()) << what;
+      if (a.neighbour_rebuild_due()) continue;
+      const double d = largest_displacement(a);
+      ++checked;
+      worst = std::max(worst, d / a.neighbour_threshold());
+      ASSERT_LE(d, a.neighbour_threshold()) << what << ", step " << k;
+    }
+    std::printf("%s: %llu rebuilds with the check in the dt reduction, %llu without; largest displacement %.2f of the "
+                "threshold over %d steps on unchanged lists\n",
+                what, static_cast<unsigned long long>(a.neighbour_builds()),
+                static_cast<unsigned long long>(b.neighbour_builds()), worst, checked);
+    EXPECT_GT(checked, 150) << what;
+    EXPECT_GT(worst, 0.5) << what << ": the column barely moved; the test shows nothing";
+    EXPECT_GT(b.neighbour_builds(), 10u) << what;
+    EXPECT_LE(double(a.neighbour_builds()), 1.5 * double(b.neighbour_builds())) << what;
+    EXPECT_GE(a.neighbour_builds(), b.neighbour_builds()) << what;
+    // The same flow: the time step and the front agree closely after 300 steps (the sums differ only in order).
+    EXPECT_NEAR(a.time(), b.time(), 1e-6 * b.time()) << what;
+    a.check_deferred();
+    EXPECT_FALSE(a.end_check_deferred());
+  }
+}
+
+// Numerics::end_check_in_dt when a state goes bad: a fluid particle at the top of the domain, moving up at c0 / 2,
+// leaves it in the first step. The check in its own pass stops the run at the end of that step; with the check in
+// the next step's dt reduction that step is held on the device (its update does nothing) and the failure is reported
+// the same: the same message (step 1, its time, the particle), and the same state, that of step 1.
+TEST(ColumnCollapse, EndCheckInDtReportsAFailureAtTheStepThatMadeIt) {
+  std::string messages[2];
+  HostParticles<2> states[2];
+  for (bool in_dt : {false, true}) {
+    auto c = ColumnCollapseConfig::paper("loose");
+    c.dp = 6e-3;
+    auto built = build_column_collapse(c);
+    auto& parts = built.scene.particles;
+    std::size_t top = 0;
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      if (parts.type[i] == static_cast<std::uint8_t>(ParticleType::fluid) && parts.pos[i][1] > parts.pos[top][1])
+        top = i;
+    parts.pos[top][1] = real(built.scene.domain.hi[1] - 1e-5);
+    parts.vel[top][1] = real(0.5 * built.scene.model.eos.c0);
+    if (!parts.vel_s.empty()) parts.vel_s[top] = parts.vel[top];
+    Numerics n;
+    n.integrator = TimeIntegrator::verlet;
+    n.end_check_in_dt = in_dt;
+    Solver s(parts, built.scene.domain, built.scene.model, n);
+    try {
+      for (int k = 0; k < 5; ++k) s.step();
+      ADD_FAILURE() << "no NumericalError for a particle leaving the domain";
+    } catch (const NumericalError& e) {
+      messages[in_dt] = e.what();
+    }
+    EXPECT_EQ(s.steps(), 1u) << in_dt;
+    EXPECT_NE(messages[in_dt].find("numerical failure at step 1"), std::string::npos) << messages[in_dt];
+    EXPECT_NE(messages[in_dt].find("particle id " + std::to_string(parts.id[top])), std::string::npos)
+        << messages[in_dt];
+    states[in_dt] = by_id(s.snapshot());
+  }
+  EXPECT_EQ(messages[0], messages[1]);
+  EXPECT_TRUE(same_bits(states[0].pos, states[1].pos));
+  EXPECT_TRUE(same_bits(states[0].vel, states[1].vel));
+  EXPECT_TRUE(same_bits(states[0].vel_s, states[1].vel_s));
+  EXPECT_TRUE(same_bits(states[0].solid_volume, states[1].solid_volume));
 }
 
 // The 3D slab (periodic across the width) starts uniform across it, so it must do what the 2D column does: the

@@ -163,25 +163,33 @@ TEST(DryCollapse, LaggedStrainWallsInOnePassGiveTheSameState) {
   for (std::size_t i = 0; i < ha.size(); ++i) moved = std::max(moved, double(norm(ha.vel[i])));
   EXPECT_GT(moved, 1e-3);  // the collapse has started
 }
+// The dt chosen on the device against the host's: the same dt at every step and the same bits. With the end-of-step
+// check of each step in the next one's dt reduction (Numerics::end_check_in_dt, the default) only the rebuild
+// decision lags, so it is compared where the lists are rebuilt at every step.
 TEST(DryCollapse, DtOnDeviceGivesTheSameState) {
-  DryCollapseConfig c;
-  auto s = build_dry_collapse(c);
-  Numerics with, without;
-  with.dt_on_device = true;
-  without.dt_on_device = false;
-  GranularSolver<Features<2, Phases::dry_granular>> a(s.particles, s.domain, s.model, with, s.alpha_av);
-  GranularSolver<Features<2, Phases::dry_granular>> b(s.particles, s.domain, s.model, without, s.alpha_av);
-  for (int k = 0; k < 400; ++k) {
-    a.step();
-    b.step();
-    ASSERT_EQ(a.dt(), b.dt()) << "step " << k;
-    ASSERT_EQ(a.dt_limit(), b.dt_limit()) << "step " << k;
+  for (bool end_in_dt : {false, true}) {
+    DryCollapseConfig c;
+    auto s = build_dry_collapse(c);
+    Numerics with, without;
+    with.dt_on_device = true;
+    without.dt_on_device = false;
+    with.end_check_in_dt = end_in_dt;
+    with.rebuild_every_step = without.rebuild_every_step = end_in_dt;
+    GranularSolver<Features<2, Phases::dry_granular>> a(s.particles, s.domain, s.model, with, s.alpha_av);
+    GranularSolver<Features<2, Phases::dry_granular>> b(s.particles, s.domain, s.model, without, s.alpha_av);
+    for (int k = 0; k < 400; ++k) {
+      a.step();
+      b.step();
+      ASSERT_EQ(a.dt(), b.dt()) << "step " << k << ", end check in dt " << end_in_dt;
+      ASSERT_EQ(a.dt_limit(), b.dt_limit()) << "step " << k << ", end check in dt " << end_in_dt;
+    }
+    EXPECT_EQ(a.end_check_deferred(), end_in_dt);
+    EXPECT_EQ(a.time(), b.time());
+    const auto x = a.snapshot(), y = b.snapshot();
+    ASSERT_EQ(x.pos.size(), y.pos.size());
+    EXPECT_EQ(std::memcmp(x.pos.data(), y.pos.data(), x.pos.size() * sizeof(x.pos[0])), 0) << end_in_dt;
+    EXPECT_EQ(std::memcmp(x.vel.data(), y.vel.data(), x.vel.size() * sizeof(x.vel[0])), 0) << end_in_dt;
+    EXPECT_EQ(std::memcmp(x.rho.data(), y.rho.data(), x.rho.size() * sizeof(x.rho[0])), 0) << end_in_dt;
+    EXPECT_GT(a.diagnostics().max_speed_solid, 1e-2);  // the column is moving
   }
-  EXPECT_EQ(a.time(), b.time());
-  const auto x = a.snapshot(), y = b.snapshot();
-  ASSERT_EQ(x.pos.size(), y.pos.size());
-  EXPECT_EQ(std::memcmp(x.pos.data(), y.pos.data(), x.pos.size() * sizeof(x.pos[0])), 0);
-  EXPECT_EQ(std::memcmp(x.vel.data(), y.vel.data(), x.vel.size() * sizeof(x.vel[0])), 0);
-  EXPECT_EQ(std::memcmp(x.rho.data(), y.rho.data(), x.rho.size() * sizeof(x.rho[0])), 0);
-  EXPECT_GT(a.diagnostics().max_speed_solid, 1e-2);  // the column is moving
 }

@@ -87,6 +87,15 @@ struct Numerics {
   /// A/B of docs/performance.md: on one binary it made no difference on the H100 (SPHERIC, the 2D dam break: 0.0 %;
   /// the 2D collapse, leapfrog or midpoint: the fused form 0.3 to 1.4 % slower), so it is off by default (session 18).
   bool fused_end_reduction = false;
+  /// Granular scenes, with the dt on the device: the end-of-step check of step n (watchdog, skin check, largest
+  /// speeds) runs in step n + 1's dt reduction, which reads the same state (the walls' and rates passes do not move
+  /// it), instead of as a pass of its own: one reduction pass per step fewer, and the same dt. A failed check holds
+  /// step n + 1 on the device (its update does nothing), so the failure is reported at step n with the state of step
+  /// n, as before. What changes: the rebuild decision for step n + 2 comes from the state of step n, its reach
+  /// adding a bound on step n + 1's motion (NeighbourMaintenance::update_lagged), and the last state of a run (or the
+  /// one an output reads) is checked apart (GranularSolver::check_deferred). Not with gpu.fused_end_reduction, nor
+  /// with a fixed dt whose adaptive limit is checked only every few steps (fixed_dt_check_interval > 1).
+  bool end_check_in_dt = true;
 
   /// The skin rule's margin (skin_margin_steps, or by the integrator when it is negative).
   double skin_margin_for(TimeIntegrator i) const {
@@ -108,6 +117,11 @@ struct Numerics {
 
   /// Whether the end-of-step reduction runs in the update's kernel: fused_end_reduction, with the dt on the device.
   bool fused_end(bool dt_on_device) const { return dt_on_device && fused_end_reduction; }
+  /// Whether a step whose dt is chosen on the device runs the end-of-step check of the step before in its dt
+  /// reduction (end_check_in_dt); the same at every step of a run.
+  bool end_check_in_dt_reduction() const {
+    return end_check_in_dt && !fused_end_reduction && !(fixed_dt > 0 && fixed_dt_check_interval > 1);
+  }
   /// Throws std::invalid_argument for settings no solver accepts (those the parameter ranges cannot express).
   void validate() const {
     if (integrator == TimeIntegrator::verlet && verlet_euler_interval < 0)
@@ -315,11 +329,17 @@ class FluidSolver {
   /// Positions at the last neighbour build, in the current particle order (saved in checkpoints).
   std::vector<Vec<D, real>> neighbour_reference() const { return nb_.reference(); }
   /// Restores the neighbour lists of a checkpoint (call after set_clock) so the resumed run is bit-identical.
-  void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref) {
+  /// `due`: the checkpoint's rebuild decision (neighbour_rebuild_due()), or -1 (an older checkpoint): decided from
+  /// the state, as the step that wrote it did.
+  void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref, int due = -1) {
     nb_.restore(store_, ref);
     walls_.update(store_.view().type, n_);
     records_current_ = false;
     if (nb_.due()) return;
+    if (due >= 0) {
+      if (due) nb_.force();
+      return;
+    }
     const auto m = end_of_step_maxima();
     nb_.update(m.v[1], m.v[2], dt_);
   }

@@ -145,7 +145,7 @@ class GranularSolver {
     evaluate();
     // With the dt on the device and gpu.fused_end_reduction (never with an implicit solve, which changes the state
     // after the corrector), the end-of-step reduction runs in the corrector's kernel.
-    const bool reduced = num_.fused_end(dt_on_device_) && !implicit_solve_after_corrector();
+    const bool reduced = num_.fused_end(dt_on_device_) && !implicit_solve_after_corrector() && !end_in_dt_;
     stage(1.0, 1, reduced);
     if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
     if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_), drag_beta_.allocated());
@@ -163,6 +163,21 @@ class GranularSolver {
   std::uint64_t neighbour_builds() const { return nb_.builds(); }
   /// The neighbour lists in use (sph.neighbour_list): row length, 0 when the loops walk the cells.
   index_t neighbour_list_capacity() const { return nb_.list_capacity(); }
+  /// True when the next step starts with a rebuild (saved in checkpoints: with Numerics::end_check_in_dt it was
+  /// decided from the state of the step before, which a resumed run does not have).
+  bool neighbour_rebuild_due() const { return nb_.due(); }
+  /// The rebuild threshold h skin [m]: the largest displacement from the reference positions the lists allow.
+  double neighbour_threshold() const { return nb_.threshold(); }
+  /// Numerics::end_check_in_dt: the watchdog over the current state, when the last step left its check to the next
+  /// step's dt reduction (call before an output reads the state, and at the end of a run). Throws NumericalError as
+  /// the step's own check would have; the rebuild decision is left as the step made it (so outputs change nothing).
+  void check_deferred() {
+    if (!end_deferred_) return;
+    watch(end_of_step_maxima());
+    end_deferred_ = false;
+  }
+  /// Whether the current state's end-of-step check is still to come (Numerics::end_check_in_dt).
+  bool end_check_deferred() const { return end_deferred_; }
   /// Implicit solid viscosity: conjugate-gradient iterations of the last solve, their total, the largest relative
   /// residual at exit so far (0 when the scheme is explicit).
   int implicit_iterations() const { return cg_last_iterations_; }
@@ -316,16 +331,23 @@ class GranularSolver {
   void check_state() {
     refresh();
     watch(end_of_step_maxima());
+    end_deferred_ = false;
   }
 
   /// Positions at the last neighbour build, in the current particle order (saved in checkpoints).
   std::vector<Vec<D, real>> neighbour_reference() const { return nb_.reference(); }
   /// Restores the neighbour lists of a checkpoint (call after set_clock) so the resumed run is bit-identical.
-  void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref) {
+  /// `due`: the checkpoint's rebuild decision (neighbour_rebuild_due()), or -1 (an older checkpoint): decided from
+  /// the state, as the step that wrote it did without Numerics::end_check_in_dt.
+  void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref, int due = -1) {
     nb_.restore(store_, ref);
     state_current_ = false;
     walls_.update(store_.view().type, n_);
     if (nb_.due()) return;
+    if (due >= 0) {
+      if (due) nb_.force();
+      return;
+    }
     const auto m = end_of_step_maxima();
     nb_.update(m.v[1], m.v[2], dt_);
   }
@@ -597,6 +619,20 @@ class GranularSolver {
       return m;
     }
   };
+  /// DtMaxima of this evaluation and EndOfStep of the state it evaluates, in one pass (Numerics::end_check_in_dt).
+  struct DtAndEndMaxima {
+    DtMaxima dt;
+    EndOfStep end;
+    GRANSPH_HD Maxima<8> operator()(index_t i) const {
+      const Maxima<4> a = dt(i), b = end(i);
+      Maxima<8> m;
+      for (int k = 0; k < 4; ++k) {
+        m.v[k] = a.v[k];
+        m.v[4 + k] = b.v[k];
+      }
+      return m;
+    }
+  };
   struct BadCount {
     ParticleView<D> p;
     kernels::GranularView<D> g;
@@ -725,7 +761,7 @@ class GranularSolver {
     evaluate();
     choose_dt();
     const bool euler = num_.leapfrog_euler(steps_, leapfrog_has_prev_, dt_prev, true);
-    const bool reduced = num_.fused_end(dt_on_device_);  // (the leapfrog has no implicit solve)
+    const bool reduced = num_.fused_end(dt_on_device_) && !end_in_dt_;  // (the leapfrog has no implicit solve)
     const kernels::GranularLeapfrogView<D> l{store_.vel0.data(),          store_.vel_s0.data(),
                                              store_.rho0.data(),          store_.rho_carry_prev.data(),
                                              store_.solid_volume0.data(), store_.solid_carry_prev.data(),
@@ -796,6 +832,7 @@ class GranularSolver {
   /// record (the stages read it there; end_of_step() reads it back).
   void choose_dt() {
     dt_on_device_ = false;
+    end_in_dt_ = false;
     if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps
       dt_ = num_.fixed_dt;
       limit_ = DtLimit::fixed;
@@ -807,10 +844,20 @@ class GranularSolver {
                           leapfrog() && kTwoPhase ? store_.acc_s_diss.data() : nullptr};
     if (num_.dt_on_device && !implicit_solve_after_corrector()) {
       // The choice runs in the reduction's last block (its epilogue): no launch of its own.
-      transform_reduce_index_into(n_, maxima, Maxima<4>::filled(0), MaxOf<4>(), record_.dt_maxima(),
-                                  ChooseStepOnDevice<4>{record_.data(), num_.dt_rule(), double(m_.h),
-                                                        kTwoPhase ? double(m_.eos.c0) : 0.0, 0.0});
+      ChooseStepOnDevice<4> choose{record_.data(), num_.dt_rule(), double(m_.h),
+                                   kTwoPhase ? double(m_.eos.c0) : 0.0, 0.0};
       dt_on_device_ = true;
+      end_in_dt_ = num_.end_check_in_dt_reduction();
+      if (end_in_dt_) {  // and the end-of-step check of the state this step starts from, holding it if that fails
+        choose.hold_on_failed_end = true;
+        choose.speed_bound2 = speed_bound2();
+        transform_reduce_index_into(n_,
+                                    DtAndEndMaxima{maxima, EndOfStep{store_.view(), view(), domain_, m_.phi_max,
+                                                                     nb_.reference_data()}},
+                                    Maxima<8>::filled(0), MaxOf<8>(), record_.dt_and_end_maxima(), choose);
+        return;
+      }
+      transform_reduce_index_into(n_, maxima, Maxima<4>::filled(0), MaxOf<4>(), record_.dt_maxima(), choose);
       return;
     }
     const auto m = transform_reduce_index(n_, maxima, Maxima<4>::filled(0), MaxOf<4>());
@@ -835,6 +882,24 @@ class GranularSolver {
   void end_of_step(bool reduced = false) {
     profile::Scope prof("stage:watchdog");
     Maxima<4> m;
+    if (dt_on_device_ && end_in_dt_) {  // the check of the state the step started from came with its dt
+      const StepRecord<4> r = record_.read();
+      watch(r.end);  // before the clock moves: the failure is the last step's, as without end_check_in_dt
+      if (r.collapsed == 2)
+        throw std::logic_error("the device held a step on an end-of-step check that the host's watchdog passed");
+      const TimeStepChoice ch = recorded_time_step(num_, r, steps_, time_);
+      const double dt_before = dt_;
+      dt_ = ch.dt;
+      dt_adaptive_ = ch.dt_adaptive;
+      limit_ = ch.limit;
+      time_ += dt_;
+      ++steps_;
+      end_deferred_ = true;
+      const double span = leapfrog() && dt_before > 0 ? dt_ + dt_before : dt_;
+      nb_.update_lagged(r.end.v[1], std::max(r.end.v[2], r.end.v[3]), r.dt_maxima.v[1], dt_, span);
+      return;
+    }
+    end_deferred_ = false;
     if (dt_on_device_) {
       if (!reduced)
         transform_reduce_index_into(n_, EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
@@ -871,9 +936,11 @@ class GranularSolver {
       }
       throw NumericalError(s.str());
     }
-    if (m_.eos.c0 > 0 && !(m.v[3] <= double(m_.eos.c0) * double(m_.eos.c0)))  // rare path: download only then
+    if (end_of_step_failed(m, speed_bound2()))  // rare path: download only then
       speed_bound_failure<D>(m.v[3], m_.eos.c0, store_.download(), steps_, time_, dt_, limit_);
   }
+  /// The watchdog's speed bound c0^2 on the mixture's speeds (0: none, the dry scenes).
+  double speed_bound2() const { return m_.eos.c0 > 0 ? double(m_.eos.c0) * double(m_.eos.c0) : 0.0; }
 
   Domain<D> domain_;
   GranularModel<D> m_;
@@ -941,6 +1008,8 @@ class GranularSolver {
   DtLimit limit_ = DtLimit::acoustic;
   StepRecordBuffer<4> record_;  // the step's dt and end-of-step reduction, on the device (Numerics::dt_on_device)
   bool dt_on_device_ = false;   // this step's dt is in record_, not yet in dt_
+  bool end_in_dt_ = false;      // ... and the last state's end-of-step check is in the same reduction (end_check_in_dt)
+  bool end_deferred_ = false;   // the current state's end-of-step check is left to the next step (check_deferred)
   bool leapfrog_has_prev_ = false;  // the leapfrog's level n - 1 exists (else its next step is a forward Euler one)
   bool state_in_update_ = true;     // the leapfrog's update writes the state pass's fields (set_state_in_update)
   bool state_current_ = false;      // ... and the last one did, with no re-sort since: the next evaluation skips it

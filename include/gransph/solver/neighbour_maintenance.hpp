@@ -91,6 +91,21 @@ class NeighbourMaintenance {
     if (!(reach <= threshold_)) due_ = true;  // NaN rebuilds too
   }
 
+  /// As update(), one step late (Numerics::end_check_in_dt): the decision for step n + 2 from the state of step n,
+  /// after step n + 1 (of dt `dt` and leapfrog span `span`, dt + the dt before it; dt for the midpoint scheme) was
+  /// made from it. The reach adds a bound on step n + 1's motion to the rule's margin, from the largest speed
+  /// (either phase) and acceleration of state n: a position moves by at most dt (|u^n| + |u^{n+1} - u^{n-1}| dt /
+  /// (2 span)) in the leapfrog (dt |u^{n+1/2}| in the midpoint scheme), and |u^{n+1}| <= |u|max + |a|max span, the
+  /// implicit drag only mixing the phases' velocities. Twice (|u|max + |a|max span) dt covers both.
+  void update_lagged(double max_disp2, double max_speed2, double max_acc2, double dt, double span) {
+    if (every_step_) return;
+    const double speed = std::sqrt(max_speed2) + std::sqrt(max_acc2) * span;
+    const double reach = std::sqrt(max_disp2) + (2.0 + margin_steps_) * speed * dt;
+    if (!(reach <= threshold_)) due_ = true;  // NaN rebuilds too
+  }
+  /// The rebuild threshold h skin [m] (what update() compares the reach with).
+  double threshold() const { return threshold_; }
+
   /// The reference positions (in the current particle order), for checkpoints; empty before the first build.
   std::vector<Vec<D, real>> reference() const { return ref_.download(); }
   const Vec<D, real>* reference_data() const { return ref_.data(); }

@@ -2,6 +2,7 @@
 /// @brief The main program of a problem binary: parameters, scene, step loop, output, checkpoints and restart.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -62,6 +63,22 @@ inline double next_multiple(double t, double interval) {
   return (std::floor(t / interval + 1e-9) + 1.0) * interval;
 }
 
+/// The watchdog over a solver's current state where its last step left that check to the next step
+/// (GranularSolver::check_deferred); nothing for solvers that never defer it.
+template <class S>
+auto check_deferred_state(S& s, int) -> decltype(s.check_deferred(), void()) {
+  s.check_deferred();
+}
+template <class S>
+void check_deferred_state(S&, long) {}
+
+/// A checkpoint's neighbour rebuild decision: 0 or 1, or -1 where it has none (an older checkpoint).
+inline int rebuild_due_from_checkpoint(const io::Checkpoint& ck) {
+  if (!ck.has_field("solver_neighbour_rebuild_due")) return -1;
+  const auto v = ck.field("solver_neighbour_rebuild_due").to_vector<double>();
+  return v.empty() ? -1 : (v[0] != 0 ? 1 : 0);
+}
+
 /// The checkpoint that --resume continues from: the one given, else the output folder's.
 inline std::filesystem::path resume_checkpoint(const RunOptions& opt) {
   return opt.resume_file.empty() ? std::filesystem::path(opt.output_dir) / "checkpoint.h5"
@@ -93,7 +110,8 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
     s.set_clock(ck->header.time, ck->header.step, ck->header.dt);
     // The neighbour lists of the checkpoint, so that the resumed run is bit-identical (absent: rebuilt).
     if (ck->has_field("neighbour_reference_position"))
-      s.restore_neighbour_reference(vectors_from_checkpoint<D>(*ck, "neighbour_reference_position"));
+      s.restore_neighbour_reference(vectors_from_checkpoint<D>(*ck, "neighbour_reference_position"),
+                                    rebuild_due_from_checkpoint(*ck));
   }
   io::ensure_writable_directory(out);
 
@@ -180,8 +198,11 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
       f.views.push_back(io::make_field("series_probes", probe_rows.data(), probe_rows.size() / pcols.size(),
                                        static_cast<int>(pcols.size()), "-"));
     const auto ref = s.neighbour_reference();
-    if (ref.size() == s.size())
+    const double due = s.neighbour_rebuild_due() ? 1.0 : 0.0;
+    if (ref.size() == s.size()) {
       f.views.push_back(io::make_field("neighbour_reference_position", &ref[0][0], ref.size(), D, "m"));
+      f.views.push_back(io::make_field("solver_neighbour_rebuild_due", &due, 1, 1, "-"));
+    }
     io::CheckpointHeader h{kCheckpointFormatVersion, problem.name(), build_info::version, real_type_name(), D,
                            s.time(), s.steps(), s.dt(), static_cast<std::uint64_t>(s.size()), params.to_json()};
     io::write_checkpoint(file, h, f.views);
@@ -225,8 +246,10 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
   try {
     while (s.time() < t_end && (max_steps == 0 || s.steps() - step0 < max_steps)) {
       s.step();
-      problem.template on_step<D>(s, params, out);
       const double eps = 1e-9 * std::max(1.0, s.time());
+      // A state an output reads is checked first (the step may have left its check to the next one).
+      if (s.time() >= std::min({next_probe, next_frame, next_checkpoint}) - eps) check_deferred_state(s, 0);
+      problem.template on_step<D>(s, params, out);
       if (s.time() >= next_probe - eps) {
         sample();
         next_probe = next_multiple(s.time(), probe_dt);
@@ -263,6 +286,7 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
         break;
       }
     }
+    check_deferred_state(s, 0);  // the last state, before the final frame and checkpoint
   } catch (const NumericalError& e) {
     std::cerr << "error: " << e.what() << "\n";
     try {

@@ -109,7 +109,7 @@ struct StepRecord {
   double dt, dt_adaptive;
   double vmax, amax, numax, c_solid;  ///< what the choice saw, for the messages
   int limit;                          ///< DtLimit
-  int collapsed;                      ///< 1: the dt collapsed; the stages did nothing
+  int collapsed;                      ///< 1: the dt collapsed, 2: held (end_of_step_failed); the stages did nothing
 
   TimeStepChoice choice() const { return TimeStepChoice{dt, dt_adaptive, static_cast<DtLimit>(limit)}; }
   /// What the choice saw (time_step_context): the fluid's two maxima, or the granular four.
@@ -118,13 +118,25 @@ struct StepRecord {
   }
 };
 
+/// True when an end-of-step reduction {bad, displacement^2, |u|^2, |u|^2 of the mixture} says that the run must stop:
+/// a bad particle, or (speed_bound2 > 0) a mixture particle faster than sqrt(speed_bound2). Shared by the host's
+/// watchdog and the device's hold (ChooseStepOnDevice::hold_on_failed_end), so both decide alike.
+GRANSPH_HD inline bool end_of_step_failed(const Maxima<4>& end, double speed_bound2) {
+  return !(end.v[0] == 0) || (speed_bound2 > 0 && !(end.v[3] <= speed_bound2));
+}
+
 /// One thread: the dt of `rule` from the reduction in rec->dt_maxima. K = 2 (fluid): sound speed c0 and the
 /// viscosity nu given; K = 4 (granular): c = max(c0, solid wave speed) and nu the reduced maximum.
+/// With hold_on_failed_end (the end-of-step check of the state this step starts from came in the same reduction,
+/// into rec->end) a failed check holds the step: `collapsed` is set to 2, so its stages leave the state as it is and
+/// the host reports the failure of that state.
 template <int K>
 struct ChooseStepOnDevice {
   StepRecord<K>* rec;
   DtRule rule;
   double h, c0, nu;
+  bool hold_on_failed_end = false;
+  double speed_bound2 = 0;  ///< with hold_on_failed_end: end_of_step_failed()'s bound (0: none)
   GRANSPH_HD void operator()(index_t) const {
     const Maxima<K>& m = rec->dt_maxima;
     const double vmax = sqrt(m.v[0]);
@@ -140,6 +152,7 @@ struct ChooseStepOnDevice {
     rec->dt_adaptive = ch.dt_adaptive;
     rec->limit = static_cast<int>(ch.limit);
     rec->collapsed = time_step_collapsed(rule, ch) ? 1 : 0;
+    if (hold_on_failed_end && end_of_step_failed(rec->end, speed_bound2)) rec->collapsed = 2;
     rec->vmax = vmax;
     rec->amax = amax;
     rec->numax = numax;
@@ -166,6 +179,13 @@ class StepRecordBuffer {
   StepRecordBuffer() : buf_(1) {}
   Maxima<K>* dt_maxima() { return field<Maxima<K>>(offsetof(StepRecord<K>, dt_maxima)); }
   Maxima<4>* end() { return field<Maxima<4>>(offsetof(StepRecord<K>, end)); }
+  /// dt_maxima and end as one Maxima<K + 4> (they are adjacent), for a reduction that fills both in one pass.
+  Maxima<K + 4>* dt_and_end_maxima() {
+    static_assert(offsetof(StepRecord<K>, end) == offsetof(StepRecord<K>, dt_maxima) + sizeof(Maxima<K>) &&
+                      sizeof(Maxima<K>) + sizeof(Maxima<4>) == sizeof(Maxima<K + 4>),
+                  "dt_maxima and end must be adjacent doubles");
+    return field<Maxima<K + 4>>(offsetof(StepRecord<K>, dt_maxima));
+  }
   const double* dt() { return field<double>(offsetof(StepRecord<K>, dt)); }
   const int* collapsed() { return field<int>(offsetof(StepRecord<K>, collapsed)); }
   StepRecord<K>* data() { return buf_.data(); }
