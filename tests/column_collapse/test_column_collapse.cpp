@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 
 #include "column_collapse_scene.hpp"
 #include "gransph/solver/granular_solver.hpp"
@@ -643,6 +644,52 @@ TEST(ColumnCollapse, EndCheckInDtKeepsTheListsValid) {
     a.check_deferred();
     EXPECT_FALSE(a.end_check_deferred());
   }
+}
+
+// Numerics::end_check_in_dt and resuming: the rebuild decision a step leaves was made from the state before it, which a
+// resumed run does not have, so checkpoints keep it (solver_neighbour_rebuild_due). At a step of the collapsing
+// leapfrog column where that decision differs from the one its own state gives, a solver restored with the kept
+// decision rebuilds where the uninterrupted run does and continues it to the bit; one that decides from the state (an
+// older checkpoint) rebuilds at other steps. (A rebuild that moves no particle to another cell leaves the order and
+// the sums as they were, so the bits alone would not always show the difference.)
+TEST(ColumnCollapse, EndCheckInDtResumeKeepsTheRebuildDecision) {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  auto built = build_column_collapse(c);
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  n.cell_skin = 0.005;
+  Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
+  auto restored = [&](int due) {
+    auto r = std::make_unique<Solver>(a.snapshot(), built.scene.domain, built.scene.model, n);
+    r->set_clock(a.time(), a.steps(), a.dt());
+    r->restore_neighbour_reference(a.neighbour_reference(), due);
+    return r;
+  };
+  int at = -1;
+  for (int k = 0; k < 400 && at < 0; ++k) {
+    a.step();
+    if (k >= 20 && restored(-1)->neighbour_rebuild_due() != a.neighbour_rebuild_due()) at = k;
+  }
+  ASSERT_GE(at, 0) << "no step whose kept decision differs from its state's";
+  auto kept = restored(a.neighbour_rebuild_due() ? 1 : 0);
+  auto decided = restored(-1);
+  EXPECT_EQ(kept->neighbour_rebuild_due(), a.neighbour_rebuild_due());
+  const std::uint64_t a0 = a.neighbour_builds(), k0 = kept->neighbour_builds(), d0 = decided->neighbour_builds();
+  std::vector<std::uint64_t> ra, rk, rd;  // the rebuilds since the restart, after each step
+  for (int k = 0; k < 40; ++k) {
+    a.step();
+    kept->step();
+    decided->step();
+    ra.push_back(a.neighbour_builds() - a0);
+    rk.push_back(kept->neighbour_builds() - k0);
+    rd.push_back(decided->neighbour_builds() - d0);
+  }
+  std::printf("decisions differ after step %d; %llu rebuilds in the next 40 steps uninterrupted\n", at,
+              static_cast<unsigned long long>(ra.back()));
+  EXPECT_EQ(ra, rk) << "resumed with the kept decision: other rebuilds";
+  EXPECT_NE(ra, rd) << "resumed deciding from the state: the same rebuilds (the test shows nothing)";
+  expect_same_state(a, *kept, "resumed with the kept decision");
 }
 
 // Numerics::end_check_in_dt when a state goes bad: a fluid particle at the top of the domain, moving up at c0 / 2,
