@@ -13,7 +13,7 @@ V="time.integrator=verlet"
 export B OLD="$B" PARTS="${PARTS:-tests collapse collapse2}" BUDGET="${BUDGET:-500}"
 export TESTS="${TESTS:-test_column_collapse:*EndCheckInDt*:*DtOnDevice*:*FusedEnd*:*WallsInOnePass*:*LaggedStrainClosuresInTheUpdate*}"
 export COLLAPSE_CASES="column_collapse:scene.dp=0.001,$V;column_collapse:scene.dp=0.002,$V"
-export COLLAPSE_BUILDS="off=$B:gpu.end_check_in_dt=false on=$B off2=$B:gpu.end_check_in_dt=false on2=$B wl4=$B:gpu.wall_lanes=4 wl16=$B:gpu.wall_lanes=16"
+export COLLAPSE_BUILDS="${COLLAPSE_BUILDS:-off=$B:gpu.end_check_in_dt=false on=$B off2=$B:gpu.end_check_in_dt=false on2=$B wl4=$B:gpu.wall_lanes=4 wl16=$B:gpu.wall_lanes=16}"
 export COLLAPSE2_CASES="column_collapse:scene.dp=0.001"
 export COLLAPSE2_BUILDS="off=$B:gpu.end_check_in_dt=false on=$B off2=$B:gpu.end_check_in_dt=false on2=$B"
 validation/device/call_list_build.sh
