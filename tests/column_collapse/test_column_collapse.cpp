@@ -129,6 +129,16 @@ void expect_same_steps(const Numerics& with, const Numerics& without, const char
   expect_same_state(a, b, what);
 }
 
+/// expect_same_steps with the midpoint scheme and with the leapfrog, the two Numerics set by `set(with, without)`.
+template <class Set>
+void expect_same_steps_with_both_integrators(const Set& set) {
+  for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
+    Numerics with, without;
+    with.integrator = without.integrator = integrator;
+    set(with, without);
+    expect_same_steps(with, without, integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint");
+  }
+}
 /// The loose column at 6 mm with a gate (built.gate_first..gate_last), stepped 300 times by `a` and `b` side by side;
 /// the gate starts to rise at 1 m/s at step 50 (set_wall_velocity: the walls' records change, and they move). Both
 /// must end with the same state to the bit, compared after refresh() as output sees it.
@@ -525,15 +535,12 @@ TEST(ColumnCollapse, NeighbourListGivesTheSameState) {
 // The end-of-step reduction inside the update's kernel (Numerics::fused_end_reduction) against its own pass, with
 // both integrators: 300 steps of the loose column give the same dt and the same bits.
 TEST(ColumnCollapse, FusedEndOfStepReductionGivesTheSameState) {
-  for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
-    Numerics with, without;
-    with.integrator = without.integrator = integrator;
+  expect_same_steps_with_both_integrators([](Numerics& with, Numerics& without) {
     with.dt_on_device = without.dt_on_device = true;
     with.fused_end_reduction = true;
     without.fused_end_reduction = false;
     without.end_check_in_dt = false;  // the check of the step's own state at its end, as the fused form has it
-    expect_same_steps(with, without, integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint");
-  }
+  });
 }
 
 // The time step chosen on the device (Numerics::dt_on_device) against the host's: the loose column through 300
@@ -580,14 +587,11 @@ TEST(ColumnCollapse, DtOnDeviceGivesTheSameState) {
 // rebuilt at every step (no skin decision to lag) it changes nothing: with both integrators, 300 steps of the loose
 // column give the same dt at every step and the same bits as the check in its own pass.
 TEST(ColumnCollapse, EndCheckInDtGivesTheSameStateWhenRebuildingEveryStep) {
-  for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
-    Numerics with, without;
-    with.integrator = without.integrator = integrator;
+  expect_same_steps_with_both_integrators([](Numerics& with, Numerics& without) {
     with.rebuild_every_step = without.rebuild_every_step = true;
     with.end_check_in_dt = true;
     without.end_check_in_dt = false;
-    expect_same_steps(with, without, integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint");
-  }
+  });
 }
 
 /// The largest displacement of a solver's particles from the positions of its last neighbour build.

@@ -332,14 +332,10 @@ class FluidSolver {
   /// `due`: the checkpoint's rebuild decision (neighbour_rebuild_due()), or -1 (an older checkpoint): decided from
   /// the state, as the step that wrote it did.
   void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref, int due = -1) {
-    nb_.restore(store_, ref);
+    nb_.restore(store_, ref, due);
     walls_.update(store_.view().type, n_);
     records_current_ = false;
-    if (nb_.due()) return;
-    if (due >= 0) {
-      if (due) nb_.force();
-      return;
-    }
+    if (nb_.due() || due >= 0) return;  // rebuilt, or the checkpoint's own decision
     const auto m = end_of_step_maxima();
     nb_.update(m.v[1], m.v[2], dt_);
   }

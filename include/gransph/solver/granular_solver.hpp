@@ -340,14 +340,10 @@ class GranularSolver {
   /// `due`: the checkpoint's rebuild decision (neighbour_rebuild_due()), or -1 (an older checkpoint): decided from
   /// the state, as the step that wrote it did without Numerics::end_check_in_dt.
   void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref, int due = -1) {
-    nb_.restore(store_, ref);
+    nb_.restore(store_, ref, due);
     state_current_ = false;
     walls_.update(store_.view().type, n_);
-    if (nb_.due()) return;
-    if (due >= 0) {
-      if (due) nb_.force();
-      return;
-    }
+    if (nb_.due() || due >= 0) return;  // rebuilt, or the checkpoint's own decision
     const auto m = end_of_step_maxima();
     nb_.update(m.v[1], m.v[2], dt_);
   }
@@ -882,42 +878,39 @@ class GranularSolver {
   void end_of_step(bool reduced = false) {
     profile::Scope prof("stage:watchdog");
     Maxima<4> m;
-    if (dt_on_device_ && end_in_dt_) {  // the check of the state the step started from came with its dt
-      const StepRecord<4> r = record_.read();
-      watch(r.end);  // before the clock moves: the failure is the last step's, as without end_check_in_dt
-      if (r.collapsed == 2)
-        throw std::logic_error("the device held a step on an end-of-step check that the host's watchdog passed");
-      const TimeStepChoice ch = recorded_time_step(num_, r, steps_, time_);
-      const double dt_before = dt_;
-      dt_ = ch.dt;
-      dt_adaptive_ = ch.dt_adaptive;
-      limit_ = ch.limit;
-      time_ += dt_;
-      ++steps_;
-      end_deferred_ = true;
-      const double span = leapfrog() && dt_before > 0 ? dt_ + dt_before : dt_;
-      nb_.update_lagged(r.end.v[1], std::max(r.end.v[2], r.end.v[3]), r.dt_maxima.v[1], dt_, span);
-      return;
-    }
-    end_deferred_ = false;
+    double acc2 = 0;  // with end_in_dt_: the largest |a|^2 of the state the step started from
+    const double dt_before = dt_;
     if (dt_on_device_) {
-      if (!reduced)
+      if (!reduced && !end_in_dt_)
         transform_reduce_index_into(n_, EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
                                     Maxima<4>::filled(0), MaxOf<4>(), record_.end());
       const StepRecord<4> r = record_.read();
+      if (end_in_dt_) {  // r.end checks the state the step started from: before the clock moves, as its own step did
+        watch(r.end);
+        if (r.collapsed == 2)
+          throw std::logic_error("the device held a step on an end-of-step check that the host's watchdog passed");
+      }
       const TimeStepChoice ch = recorded_time_step(num_, r, steps_, time_);
       dt_ = ch.dt;
       dt_adaptive_ = ch.dt_adaptive;
       limit_ = ch.limit;
       m = r.end;
+      acc2 = r.dt_maxima.v[1];
     } else {
       m = end_of_step_maxima();
     }
     time_ += dt_;
     ++steps_;
+    end_deferred_ = end_in_dt_;
+    if (end_in_dt_) {  // the decision for the step after next, from the state before this one (update_lagged)
+      const double span = leapfrog() && dt_before > 0 ? dt_ + dt_before : dt_;
+      nb_.update_lagged(m.v[1], std::max(m.v[2], m.v[3]), acc2, dt_, span);
+      return;
+    }
     watch(m);
     nb_.update(m.v[1], m.v[2], dt_);
   }
+
   /// Throws NumericalError (naming the first bad or the fastest particle) when the reduced state is bad.
   void watch(const Maxima<4>& m) {
     if (!(m.v[0] == 0)) {

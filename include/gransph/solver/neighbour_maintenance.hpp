@@ -64,9 +64,10 @@ class NeighbourMaintenance {
 
   /// Restores the lists of a checkpoint: the cell lists are rebuilt from the saved reference positions (in the
   /// saved particle order, which is their sorted order), so a resumed run makes the same rebuild decisions and
-  /// sums in the same order as the uninterrupted one.
+  /// sums in the same order as the uninterrupted one. `due` >= 0: the rebuild decision the checkpoint kept (0 or 1),
+  /// taken as it is; -1: none kept (the caller decides from the state).
   template <class Store>
-  void restore(Store& store, const std::vector<Vec<D, real>>& reference) {
+  void restore(Store& store, const std::vector<Vec<D, real>>& reference, int due = -1) {
     const index_t n = store.size();
     if (reference.size() != static_cast<std::size_t>(n)) {
       due_ = true;
@@ -80,7 +81,7 @@ class NeighbourMaintenance {
     gather(ns_.permutation(), ref_.data(), tmp.data(), n);
     ref_.swap(tmp);
     build_list(n, store.view().type);  // from the reference positions, as the interrupted run built it
-    due_ = false;
+    due_ = due > 0;
   }
 
   /// Decides whether the next step rebuilds, from the largest squared displacement since the last build and the
