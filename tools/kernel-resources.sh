@@ -4,6 +4,7 @@
 # bytes (default 40: the executor's own frame; more means a local object was put in local memory) or that spills;
 # with STRICT=1 a mark makes it exit 1. FluidRates spills by design: its launch bounds cap it at 64 registers
 # (min_blocks_of, docs/performance.md session 13).
+# NVCC_EXTRA adds compiler flags, e.g. NVCC_EXTRA=-DGRANSPH_GRANULAR_RATES_2D_MIN_BLOCKS=5 (a register cap's variant).
 #   tools/kernel-resources.sh            # in the repository; GENERATED=dir of gransph/config.hpp if not
 #                                      build*/generated or build/<preset>/generated
 set -euo pipefail
@@ -20,7 +21,7 @@ log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 "$NVCC" -O3 -DNDEBUG -DGRANSPH_BACKEND_CUDA=1 -DGRANSPH_CUDA_MIN_BLOCKS=0 -std=c++17 --expt-relaxed-constexpr \
   --extended-lambda --generate-code="arch=compute_${ARCH:-90},code=sm_${ARCH:-90}" -I"$root/include" -I"$root/kernels" \
-  -I"$gen" -Xptxas -v -c "$root/tools/kernel_resources.cu" -o /dev/null > "$log" 2>&1 || { cat "$log" >&2; exit 2; }
+  -I"$gen" ${NVCC_EXTRA:-} -Xptxas -v -c "$root/tools/kernel_resources.cu" -o /dev/null > "$log" 2>&1 || { cat "$log" >&2; exit 2; }
 python3 - "$log" "${MAX_STACK:-40}" "${STRICT:-0}" <<'PY'
 import re, sys
 name, bad = None, 0

@@ -2,7 +2,8 @@
 # Nsight Compute on the device (Firecracker machines only; see the device library's KINDS.md): one gransph_bench case,
 # the kernels whose demangled names match a regex, after the warm-up; per kernel its duration, registers,
 # occupancy, the compute and memory throughputs as % of peak, and the L1/L2 hit rates. The clocks are left alone
-# (--clock-control none, METHOD.md). Writes $OUT/ncu-<label>.csv (ncu's raw CSV) and appends a short table to
+# (--clock-control none, METHOD.md). NCU_CACHE=none keeps the L2 between kernels (ncu's default, all, flushes it before
+# each: a small kernel that reads what the one before it wrote then looks slower than it is in the step; session 29). Writes $OUT/ncu-<label>.csv (ncu's raw CSV) and appends a short table to
 # $OUT/summary.txt.
 #   NCU_CASES="label|case|overrides|kernel-regex|skip|count;..." B=devbin/ccN validation/device/ncu_kernels.sh
 # e.g. NCU_CASES="spheric|spheric_dam_break|scene.dp=0.0094|FluidRates|FillNeighbourList|AdamiWallState|20|6"
@@ -21,7 +22,7 @@ for spec in "${cases[@]}"; do
   regex=$(IFS='|'; echo "${f[*]:3:$((n - 5))}")
   sets=""; for kv in ${o//,/ }; do sets="$sets -s $kv"; done
   # shellcheck disable=SC2086
-  timeout "${NCU_TIMEOUT:-150}" "$NCU" --clock-control none --kernel-name-base demangled \
+  timeout "${NCU_TIMEOUT:-150}" "$NCU" --clock-control none --cache-control "${NCU_CACHE:-all}" --kernel-name-base demangled \
     --kernel-name "regex:$regex" --launch-skip "$skip" --launch-count "$count" \
     --section SpeedOfLight --section LaunchStats --section Occupancy --section MemoryWorkloadAnalysis \
     --csv --page details "$B/benchmarks/gransph_bench" -c "$c" $sets --steps "${NCU_STEPS:-40}" --warmup 20 \
