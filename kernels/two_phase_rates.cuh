@@ -6,13 +6,6 @@
 
 #include "two_phase_closures.cuh"
 
-// Resident blocks of 128 threads per SM that the 2D rates pass's kernel must fit (backend.hpp's kMinBlocksPerSM, a
-// register cap): 0 leaves the registers to the compiler. A build option for the A/B of session 29
-// (docs/performance.md); 3D keeps the compiler's choice (session 13: a cap there cost 27 %).
-#ifndef GRANSPH_GRANULAR_RATES_2D_MIN_BLOCKS
-#define GRANSPH_GRANULAR_RATES_2D_MIN_BLOCKS 0
-#endif
-
 namespace gransph::kernels {
 
 /// Two-phase rates of fluid particle a:
@@ -39,7 +32,6 @@ struct GranularRates {
   static_assert(kStrain >= 0 && kStrain <= 2, "kStrain: 0 (none), 1 (the solid's strain rate), 2 (and the fluid's)");
   static_assert(kStrain == 0 || kSplit, "the lagged strain rate (kStrain) is for the leapfrog's rates pass (kSplit)");
   static_assert(kStrain < 2 || TwoPhase, "the fluid's strain rate (kStrain = 2) needs a two-phase scene");
-  static constexpr int kMinBlocksPerSM = D == 2 ? GRANSPH_GRANULAR_RATES_2D_MIN_BLOCKS : 0;
   ParticleView<D> p;
   GranularView<D> g;
   CellGrid<D, real> grid;

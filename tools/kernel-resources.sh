@@ -4,7 +4,7 @@
 # bytes (default 40: the executor's own frame; more means a local object was put in local memory) or that spills;
 # with STRICT=1 a mark makes it exit 1. FluidRates spills by design: its launch bounds cap it at 64 registers
 # (min_blocks_of, docs/performance.md session 13).
-# NVCC_EXTRA adds compiler flags, e.g. NVCC_EXTRA=-DGRANSPH_GRANULAR_RATES_2D_MIN_BLOCKS=5 (a register cap's variant).
+# NVCC_EXTRA adds compiler flags, e.g. NVCC_EXTRA=-maxrregcount=96 (what a register cap would spill).
 #   tools/kernel-resources.sh            # in the repository; GENERATED=dir of gransph/config.hpp if not
 #                                      build*/generated or build/<preset>/generated
 set -euo pipefail

@@ -12,6 +12,7 @@
 #include "column_collapse_scene.hpp"
 #include "gransph/io/atomic_file.hpp"
 #include "gransph/io/series_writer.hpp"
+#include "gransph/solver/deferred_check.hpp"
 #include "gransph/solver/granular_parameters.hpp"
 #include "gransph/solver/problem.hpp"
 
@@ -207,6 +208,8 @@ class ColumnCollapseProblem : public Problem {
     }
     const bool want_profile = next_profile_ < profile_times_.size() && s.time() >= profile_times_[next_profile_] - 1e-12;
     if (s.time() + 1e-12 < next_sample_ && !want_profile) return;
+    // This grid need not meet the run loop's output times, where the state is checked: check it before it is read.
+    check_deferred_state(s, 0);
     // probe() refreshes the derived fields itself; refresh explicitly only for a profile-only call.
     const bool want_sample = s.time() + 1e-12 >= next_sample_;
     const auto A = point_a<D>(p);

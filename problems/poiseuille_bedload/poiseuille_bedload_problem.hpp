@@ -25,6 +25,7 @@
 #include "gransph/io/atomic_file.hpp"
 #include "gransph/io/fields.hpp"
 #include "gransph/io/series_writer.hpp"
+#include "gransph/solver/deferred_check.hpp"
 #include "gransph/solver/granular_parameters.hpp"
 #include "gransph/solver/problem.hpp"
 #include "ouriemi_metrics.hpp"
@@ -156,6 +157,7 @@ class PoiseuilleBedloadProblem : public Problem {
   void on_step(S& s, const ParamSet& p, const std::filesystem::path& out) const {
     if (!history_) start(s, p, out);
     if (s.time() < next_time_) return;
+    check_deferred_state(s, 0);  // the profile times need not be output times, where the run loop checks the state
     const long long k = std::max(next_k_, index_of(s.time()));
     measure(s, out, k);
     set_next(k + 1);

@@ -2,12 +2,15 @@
 // pressure at Point A rising (and not without the contraction term), the dense column's falling, and the loose
 // front moving faster than the dense one.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 
+#include "column_collapse_problem.hpp"
 #include "column_collapse_scene.hpp"
 #include "gransph/solver/granular_solver.hpp"
 
@@ -696,6 +699,24 @@ TEST(ColumnCollapse, EndCheckInDtResumeKeepsTheRebuildDecision) {
   expect_same_state(a, *kept, "resumed with the kept decision");
 }
 
+static ColumnCollapseConfig loose_6mm() {
+  auto c = ColumnCollapseConfig::paper("loose");
+  c.dp = 6e-3;
+  return c;
+}
+/// Puts the topmost fluid particle of `built` at the top of the domain, moving up at c0 / 2, so that it leaves the
+/// domain in the first step; returns its index.
+static std::size_t send_top_particle_out(ColumnCollapseScene<2>& built) {
+  auto& parts = built.scene.particles;
+  std::size_t top = 0;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (parts.type[i] == static_cast<std::uint8_t>(ParticleType::fluid) && parts.pos[i][1] > parts.pos[top][1]) top = i;
+  parts.pos[top][1] = real(built.scene.domain.hi[1] - 1e-5);
+  parts.vel[top][1] = real(0.5 * built.scene.model.eos.c0);
+  if (!parts.vel_s.empty()) parts.vel_s[top] = parts.vel[top];
+  return top;
+}
+
 // Numerics::end_check_in_dt when a state goes bad: a fluid particle at the top of the domain, moving up at c0 / 2,
 // leaves it in the first step. The check in its own pass stops the run at the end of that step; with the check in
 // the next step's dt reduction that step is held on the device (its update does nothing) and the failure is reported
@@ -704,17 +725,9 @@ TEST(ColumnCollapse, EndCheckInDtReportsAFailureAtTheStepThatMadeIt) {
   std::string messages[2];
   HostParticles<2> states[2];
   for (bool in_dt : {false, true}) {
-    auto c = ColumnCollapseConfig::paper("loose");
-    c.dp = 6e-3;
-    auto built = build_column_collapse(c);
-    auto& parts = built.scene.particles;
-    std::size_t top = 0;
-    for (std::size_t i = 0; i < parts.size(); ++i)
-      if (parts.type[i] == static_cast<std::uint8_t>(ParticleType::fluid) && parts.pos[i][1] > parts.pos[top][1])
-        top = i;
-    parts.pos[top][1] = real(built.scene.domain.hi[1] - 1e-5);
-    parts.vel[top][1] = real(0.5 * built.scene.model.eos.c0);
-    if (!parts.vel_s.empty()) parts.vel_s[top] = parts.vel[top];
+    auto built = build_column_collapse(loose_6mm());
+    const std::size_t top = send_top_particle_out(built);
+    const auto& parts = built.scene.particles;
     Numerics n;
     n.integrator = TimeIntegrator::verlet;
     n.end_check_in_dt = in_dt;
@@ -736,6 +749,36 @@ TEST(ColumnCollapse, EndCheckInDtReportsAFailureAtTheStepThatMadeIt) {
   EXPECT_TRUE(same_bits(states[0].vel, states[1].vel));
   EXPECT_TRUE(same_bits(states[0].vel_s, states[1].vel_s));
   EXPECT_TRUE(same_bits(states[0].solid_volume, states[1].solid_volume));
+}
+
+// The problem's own measurements (collapse.h5 at its sampling grid, the profiles at measure.profile_times) need not
+// fall on the run loop's output times, where a state whose check was left to the next step is checked. So the
+// problem checks it before reading it: a state the watchdog would stop is not written as a measurement. The step
+// that sends a particle out of the domain (as above) returns with its check still to come; the problem's first
+// measurement then raises the error of step 1 and writes no row.
+TEST(ColumnCollapse, ProblemMeasurementChecksTheStateFirst) {
+  namespace fs = std::filesystem;
+  auto built = build_column_collapse(loose_6mm());
+  send_top_particle_out(built);
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  Solver s(built.scene.particles, built.scene.domain, built.scene.model, n);
+  s.step();
+  ASSERT_TRUE(s.end_check_deferred()) << "the step left its check to the next one (else this shows nothing)";
+  ColumnCollapseProblem problem;
+  ParamSet params;
+  problem.declare(params);
+  params.set("scene.dp", "0.006");
+  const fs::path out = fs::temp_directory_path() / ("gransph_collapse_measure_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out);
+  try {
+    problem.on_step<2>(s, params, out);
+    ADD_FAILURE() << "the problem measured a state that leaves the domain";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("numerical failure at step 1"), std::string::npos) << e.what();
+  }
+  fs::remove_all(out);
 }
 
 // The 3D slab (periodic across the width) starts uniform across it, so it must do what the 2D column does: the

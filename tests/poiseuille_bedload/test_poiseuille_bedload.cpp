@@ -22,7 +22,9 @@
 #include <vector>
 
 #include "gransph/io/checkpoint.hpp"
+#include "gransph/solver/granular_solver.hpp"
 #include "ouriemi_metrics.hpp"
+#include "poiseuille_bedload_problem.hpp"
 #include "poiseuille_bedload_scene.hpp"
 
 using namespace gransph;
@@ -169,6 +171,42 @@ TEST(PoiseuilleBedload, StaticStateHasThePaperPorosity) {
   EXPECT_NEAR(phi / n, 0.585, 0.002) << "mean bed porosity 0.415 (Appendix B)";
   EXPECT_NEAR(zmax, c.H - 0.5 * c.dp, 1e-6);
   EXPECT_NEAR(s.model.mean_pressure_gradient[0], 0.05 * 1038, 1e-3);
+}
+
+// The profiles and the history rows are written at multiples of measure.profile_interval, which need not be output
+// times of the run loop, where a state whose check the step left to the next one is checked. So the problem checks
+// the state before it measures it: a fluid particle sent out of the top of the domain in the first step gives, at
+// the profile after that step, the watchdog's error for step 1, and no profile of it is written.
+TEST(PoiseuilleBedload, ProblemProfileChecksTheStateFirst) {
+  PoiseuilleBedloadProblem problem;
+  ParamSet params;
+  problem.declare(params);
+  params.set("scene.case", "pmma");
+  params.set("scene.dp", "3e-3");
+  params.set("scene.columns", "10");
+  params.set("measure.profile_interval", "1e-9");  // every step is a profile time
+  auto scene = problem.build<2>(params);
+  auto& parts = scene.particles;
+  std::size_t top = 0;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (parts.type[i] == 0 && parts.pos[i][1] > parts.pos[top][1]) top = i;
+  parts.pos[top][1] = real(scene.domain.hi[1] - 1e-5);
+  parts.vel[top][1] = real(0.5 * scene.model.eos.c0);
+  parts.vel_s[top] = parts.vel[top];
+  GranularSolver<PoiseuilleBedloadProblem::features<2>> s(parts, scene.domain, scene.model, Numerics{});
+  const fs::path dir = scratch("measure_checks");
+  problem.on_step<2>(s, params, dir);  // the set-up and profile 0, of the initial state (still in the domain)
+  ASSERT_TRUE(fs::exists(dir / "profile_0000.csv"));
+  s.step();
+  ASSERT_TRUE(s.end_check_deferred()) << "the step left its check to the next one (else this shows nothing)";
+  try {
+    problem.on_step<2>(s, params, dir);
+    ADD_FAILURE() << "the problem measured a state that leaves the domain";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("numerical failure at step 1"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "profile_0001.csv")) << "a profile of the bad state";
+  fs::remove_all(dir);
 }
 
 TEST(PoiseuilleBedload, MetricsReproduceTheirDefinitions) {

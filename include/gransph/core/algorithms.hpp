@@ -63,12 +63,32 @@ inline int reduce_blocks(index_t n) {
   const long long b = (static_cast<long long>(n) + kReduceBlock - 1) / kReduceBlock;
   return static_cast<int>(b < 1 ? 1 : (b > kReduceMaxBlocks ? kReduceMaxBlocks : b));
 }
+constexpr int kReduceWarps = kReduceBlock / 32;
+/// v of the lane `delta` above (warp shuffles, word by word: T is any record of 4-byte words, e.g. Maxima<8>).
+template <class T>
+__device__ T shuffle_down_words(const T& v, int delta) {
+  static_assert(sizeof(T) % sizeof(unsigned) == 0 && alignof(T) >= alignof(unsigned), "word-sized records only");
+  T r;
+  const unsigned* src = reinterpret_cast<const unsigned*>(&v);
+  unsigned* d = reinterpret_cast<unsigned*>(&r);
+  for (unsigned k = 0; k < sizeof(T) / sizeof(unsigned); ++k) d[k] = __shfl_down_sync(0xffffffffu, src[k], delta);
+  return r;
+}
+/// The block's reduction of every thread's `acc`, in a fixed order: a shuffle tree in each warp, then one over the
+/// warps' results (s: kReduceWarps entries). The result is thread 0's. Replaces a tree in shared memory over all
+/// threads, whose records of 8 doubles (64 B per thread) hit the same banks 16 times over at every level and made
+/// the 108 k-particle reduction take 20 us (docs/performance.md, session 29).
 template <class T, class Op>
-__device__ void reduce_block_in_shared(T* s, Op op) {
-  for (int w = kReduceBlock / 2; w > 0; w >>= 1) {
-    if (static_cast<int>(threadIdx.x) < w) s[threadIdx.x] = op(s[threadIdx.x], s[threadIdx.x + w]);
-    __syncthreads();
+__device__ T reduce_block(T acc, T init, Op op, T* s) {
+  for (int d = 16; d > 0; d >>= 1) acc = op(acc, shuffle_down_words(acc, d));
+  const unsigned lane = threadIdx.x & 31u, warp = threadIdx.x >> 5;
+  if (lane == 0) s[warp] = acc;
+  __syncthreads();
+  if (warp == 0) {
+    acc = lane < kReduceWarps ? s[lane] : init;
+    for (int d = kReduceWarps / 2; d > 0; d >>= 1) acc = op(acc, shuffle_down_words(acc, d));
   }
+  return acc;
 }
 /// The blocks of a one-pass reduction that have written their partial; the last one resets it. Per translation
 /// unit (static), like the kernels; the reductions run one after another on one stream.
@@ -90,43 +110,38 @@ __device__ T reduce_this_blocks_share(index_t n, const F& f, T init, Op op, T* s
   for (unsigned long long i = static_cast<unsigned long long>(blockIdx.x) * kReduceBlock + threadIdx.x; i < n;
        i += stride)
     acc = op(acc, f(static_cast<index_t>(i)));
-  s[threadIdx.x] = acc;
-  __syncthreads();
-  reduce_block_in_shared(s, op);
-  return s[0];
+  return reduce_block(acc, init, op, s);
 }
 template <class T, class F, class Op>
 static __global__ void __launch_bounds__(kReduceBlock) reduce_partials_kernel(index_t n, F f, T init, Op op,
                                                                               T* partial) {
-  __shared__ T s[kReduceBlock];
+  __shared__ T s[kReduceWarps];
   const T mine = reduce_this_blocks_share(n, f, init, op, s);
   if (threadIdx.x == 0) partial[blockIdx.x] = mine;
 }
 /// The block's final step, shared by both forms: the m partials combined in a fixed order (thread i takes i,
-/// i + kReduceBlock, ..., then the tree in shared memory), written to *out by thread 0, which then runs the
+/// i + kReduceBlock, ..., then reduce_block), written to *out by thread 0, which then runs the
 /// epilogue. The partials are read from L2: in the one-pass form other blocks of the running kernel wrote them.
 template <class T, class Op, class E>
 __device__ void combine_partials(int m, const T* partial, T init, Op op, T* s, T* out, const E& epilogue) {
   T acc = init;
   for (int i = threadIdx.x; i < m; i += kReduceBlock) acc = op(acc, load_from_l2(partial + i));
-  s[threadIdx.x] = acc;
-  __syncthreads();
-  reduce_block_in_shared(s, op);
+  acc = reduce_block(acc, init, op, s);
   if (threadIdx.x == 0) {
-    *out = s[0];
+    *out = acc;
     epilogue(0);
   }
 }
 template <class T, class Op, class E>
 static __global__ void __launch_bounds__(kReduceBlock) reduce_final_kernel(int m, const T* partial, T init, Op op,
                                                                            T* out, E epilogue) {
-  __shared__ T s[kReduceBlock];
+  __shared__ T s[kReduceWarps];
   combine_partials(m, partial, init, op, s, out, epilogue);
 }
 template <class T, class F, class Op, class E>
 static __global__ void __launch_bounds__(kReduceBlock) reduce_one_pass_kernel(index_t n, F f, T init, Op op,
                                                                               T* partial, T* out, E epilogue) {
-  __shared__ T s[kReduceBlock];
+  __shared__ T s[kReduceWarps];
   __shared__ bool last;
   const T mine = reduce_this_blocks_share(n, f, init, op, s);
   if (threadIdx.x == 0) {
@@ -134,7 +149,7 @@ static __global__ void __launch_bounds__(kReduceBlock) reduce_one_pass_kernel(in
     __threadfence();  // the partial is visible device-wide before the ticket says so
     last = atomicAdd(&reduce_ticket, 1u) == gridDim.x - 1;
   }
-  __syncthreads();  // also: every thread has read s[0] above before combine_partials reuses s
+  __syncthreads();  // also: warp 0 has read s in reduce_block before combine_partials reuses it
   if (!last) return;
   if (threadIdx.x == 0) reduce_ticket = 0;  // every block has taken its ticket; the next reduction starts after
   combine_partials(static_cast<int>(gridDim.x), partial, init, op, s, out, epilogue);

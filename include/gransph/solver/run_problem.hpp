@@ -20,6 +20,7 @@
 #endif
 #include "gransph/params/command_line.hpp"
 #include "gransph/params/param_error.hpp"
+#include "gransph/solver/deferred_check.hpp"
 #include "gransph/solver/particle_io.hpp"
 #include "gransph/solver/problem.hpp"
 #include "gransph/solver/solver_output.hpp"
@@ -62,15 +63,6 @@ void apply_checkpoint_parameters(ParamSet& params, const std::string& json, cons
 inline double next_multiple(double t, double interval) {
   return (std::floor(t / interval + 1e-9) + 1.0) * interval;
 }
-
-/// The watchdog over a solver's current state where its last step left that check to the next step
-/// (GranularSolver::check_deferred); nothing for solvers that never defer it.
-template <class S>
-auto check_deferred_state(S& s, int) -> decltype(s.check_deferred(), void()) {
-  s.check_deferred();
-}
-template <class S>
-void check_deferred_state(S&, long) {}
 
 /// A checkpoint's neighbour rebuild decision: 0 or 1, or -1 where it has none (an older checkpoint).
 inline int rebuild_due_from_checkpoint(const io::Checkpoint& ck) {
