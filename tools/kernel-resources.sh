@@ -19,6 +19,7 @@ fi
 [ -n "$gen" ] && [ -d "$gen/gransph" ] || { echo "kernel-resources: no generated headers (configure a build first, or set GENERATED)" >&2; exit 2; }
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
+# shellcheck disable=SC2086  # NVCC_EXTRA may hold several flags
 "$NVCC" -O3 -DNDEBUG -DGRANSPH_BACKEND_CUDA=1 -DGRANSPH_CUDA_MIN_BLOCKS=0 -std=c++17 --expt-relaxed-constexpr \
   --extended-lambda --generate-code="arch=compute_${ARCH:-90},code=sm_${ARCH:-90}" -I"$root/include" -I"$root/kernels" \
   -I"$gen" ${NVCC_EXTRA:-} -Xptxas -v -c "$root/tools/kernel_resources.cu" -o /dev/null > "$log" 2>&1 || { cat "$log" >&2; exit 2; }

@@ -699,6 +699,19 @@ TEST(ColumnCollapse, EndCheckInDtResumeKeepsTheRebuildDecision) {
   expect_same_state(a, *kept, "resumed with the kept decision");
 }
 
+/// A fresh folder under the temporary directory, removed with everything in it when the object goes.
+struct ScratchDir {
+  std::filesystem::path path;
+  explicit ScratchDir(const std::string& name)
+      : path(std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
 static ColumnCollapseConfig loose_6mm() {
   auto c = ColumnCollapseConfig::paper("loose");
   c.dp = 6e-3;
@@ -757,7 +770,6 @@ TEST(ColumnCollapse, EndCheckInDtReportsAFailureAtTheStepThatMadeIt) {
 // that sends a particle out of the domain (as above) returns with its check still to come; the problem's first
 // measurement then raises the error of step 1 and writes no row.
 TEST(ColumnCollapse, ProblemMeasurementChecksTheStateFirst) {
-  namespace fs = std::filesystem;
   auto built = build_column_collapse(loose_6mm());
   send_top_particle_out(built);
   Numerics n;
@@ -765,20 +777,19 @@ TEST(ColumnCollapse, ProblemMeasurementChecksTheStateFirst) {
   Solver s(built.scene.particles, built.scene.domain, built.scene.model, n);
   s.step();
   ASSERT_TRUE(s.end_check_deferred()) << "the step left its check to the next one (else this shows nothing)";
-  ColumnCollapseProblem problem;
-  ParamSet params;
-  problem.declare(params);
-  params.set("scene.dp", "0.006");
-  const fs::path out = fs::temp_directory_path() / ("gransph_collapse_measure_" + std::to_string(::getpid()));
-  fs::remove_all(out);
-  fs::create_directories(out);
-  try {
-    problem.on_step<2>(s, params, out);
-    ADD_FAILURE() << "the problem measured a state that leaves the domain";
-  } catch (const NumericalError& e) {
-    EXPECT_NE(std::string(e.what()).find("numerical failure at step 1"), std::string::npos) << e.what();
+  const ScratchDir out("gransph_collapse_measure");
+  {
+    ColumnCollapseProblem problem;  // its series writer flushes on destruction: before the folder goes
+    ParamSet params;
+    problem.declare(params);
+    params.set("scene.dp", "0.006");
+    try {
+      problem.on_step<2>(s, params, out.path);
+      ADD_FAILURE() << "the problem measured a state that leaves the domain";
+    } catch (const NumericalError& e) {
+      EXPECT_NE(std::string(e.what()).find("numerical failure at step 1"), std::string::npos) << e.what();
+    }
   }
-  fs::remove_all(out);
 }
 
 // The 3D slab (periodic across the width) starts uniform across it, so it must do what the 2D column does: the

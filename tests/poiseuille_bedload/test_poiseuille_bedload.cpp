@@ -178,6 +178,14 @@ TEST(PoiseuilleBedload, StaticStateHasThePaperPorosity) {
 // the state before it measures it: a fluid particle sent out of the top of the domain in the first step gives, at
 // the profile after that step, the watchdog's error for step 1, and no profile of it is written.
 TEST(PoiseuilleBedload, ProblemProfileChecksTheStateFirst) {
+  const fs::path dir = scratch("measure_checks");
+  struct RemoveAtExit {
+    fs::path d;
+    ~RemoveAtExit() {
+      std::error_code ec;
+      fs::remove_all(d, ec);
+    }
+  } remove_at_exit{dir};  // also after an early return; declared before `problem`, whose writers flush as it goes
   PoiseuilleBedloadProblem problem;
   ParamSet params;
   problem.declare(params);
@@ -194,7 +202,6 @@ TEST(PoiseuilleBedload, ProblemProfileChecksTheStateFirst) {
   parts.vel[top][1] = real(0.5 * scene.model.eos.c0);
   parts.vel_s[top] = parts.vel[top];
   GranularSolver<PoiseuilleBedloadProblem::features<2>> s(parts, scene.domain, scene.model, Numerics{});
-  const fs::path dir = scratch("measure_checks");
   problem.on_step<2>(s, params, dir);  // the set-up and profile 0, of the initial state (still in the domain)
   ASSERT_TRUE(fs::exists(dir / "profile_0000.csv"));
   s.step();
@@ -206,7 +213,6 @@ TEST(PoiseuilleBedload, ProblemProfileChecksTheStateFirst) {
     EXPECT_NE(std::string(e.what()).find("numerical failure at step 1"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(dir / "profile_0001.csv")) << "a profile of the bad state";
-  fs::remove_all(dir);
 }
 
 TEST(PoiseuilleBedload, MetricsReproduceTheirDefinitions) {

@@ -8,9 +8,11 @@
 #      then SPHERIC's step kernels (the list build among them), warm, on B;
 #   2. the GPU tests (all of test_column_collapse at B);
 #   3. the A/B base/mb5/mb6/base2 at 1 and 2 mm with the leapfrog, and at 1 mm with the midpoint scheme.
+# BUDGET (default 480 s) counts from the call's start, the Nsight part included.
 # B: the binaries of HEAD (bench, test_column_collapse, column_collapse); MB5, MB6: gransph_bench built with the cap.
 #   B=devbin/s29 MB5=devbin/mb5 MB6=devbin/mb6 validation/device/call_rates_cap.sh
 set -uo pipefail
+T0=$(date +%s)
 B="${B:?B not set}"
 MB5="${MB5:?MB5 not set}"
 MB6="${MB6:?MB6 not set}"
@@ -29,7 +31,7 @@ OUT="$OUT/ncu" B="$B" NCU_CACHE=none NCU_STEPS=12 \
   NCU_CASES="spheric|spheric_dam_break|scene.dp=0.0094,$V|FillNeighbourList|FluidRates|AdamiWallState|VerletStep|reduce_one_pass|EosPressure|${NCU_SPH_SKIP:-4}|${NCU_SPH_COUNT:-12}" \
   validation/device/ncu_kernels.sh > /dev/null 2>&1
 cat "$OUT/ncu/summary.txt" >> "$OUT/summary.txt" 2>/dev/null
-export B OLD="$B" PARTS="${PARTS:-tests collapse collapse2}" BUDGET="${BUDGET:-400}"
+export B OLD="$B" PARTS="${PARTS:-tests collapse collapse2}" BUDGET=$(( ${BUDGET:-480} - ($(date +%s) - T0) ))
 export TESTS="${TESTS:-test_column_collapse:*}"
 export COLLAPSE_CASES="column_collapse:scene.dp=0.001,$V;column_collapse:scene.dp=0.002,$V"
 export COLLAPSE_BUILDS="base=$B mb5=$MB5 mb6=$MB6 base2=$B mb5b=$MB5 mb6b=$MB6"

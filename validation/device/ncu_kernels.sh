@@ -2,8 +2,9 @@
 # Nsight Compute on the device (Firecracker machines only; see the device library's KINDS.md): one gransph_bench case,
 # the kernels whose demangled names match a regex, after the warm-up; per kernel its duration, registers,
 # occupancy, the compute and memory throughputs as % of peak, and the L1/L2 hit rates. The clocks are left alone
-# (--clock-control none, METHOD.md). NCU_CACHE=none keeps the L2 between kernels (ncu's default, all, flushes it before
-# each: a small kernel that reads what the one before it wrote then looks slower than it is in the step; session 29). Writes $OUT/ncu-<label>.csv (ncu's raw CSV) and appends a short table to
+# (--clock-control none, METHOD.md). NCU_CACHE=none keeps the L2 between kernels; ncu's default, all, flushes it
+# before each, so a small kernel that reads what the one before it wrote looks slower than it is in the step
+# (session 29). Writes $OUT/ncu-<label>.csv (ncu's raw CSV) and appends a short table to
 # $OUT/summary.txt.
 #   NCU_CASES="label|case|overrides|kernel-regex|skip|count;..." B=devbin/ccN validation/device/ncu_kernels.sh
 # e.g. NCU_CASES="spheric|spheric_dam_break|scene.dp=0.0094|FluidRates|FillNeighbourList|AdamiWallState|20|6"

@@ -64,6 +64,8 @@ inline int reduce_blocks(index_t n) {
   return static_cast<int>(b < 1 ? 1 : (b > kReduceMaxBlocks ? kReduceMaxBlocks : b));
 }
 constexpr int kReduceWarps = kReduceBlock / 32;
+static_assert(kReduceBlock % 32 == 0 && kReduceWarps <= 32 && (kReduceWarps & (kReduceWarps - 1)) == 0,
+              "reduce_block: whole warps, a power of two of them, at most 32 (one warp reduces their results)");
 /// v of the lane `delta` above (warp shuffles, word by word: T is any record of 4-byte words, e.g. Maxima<8>).
 template <class T>
 __device__ T shuffle_down_words(const T& v, int delta) {
