@@ -90,7 +90,7 @@ for part in $PARTS; do
       fi ;;
     deposit)
       # the 3 mm deposit's hold (docs/stability.md, session 19), resumed from its tracked state, alone on the card
-      [ -f waters/dep-3mm/checkpoint.h5 ] || { mkdir -p waters && tar xzf "${DEPOSIT_STATE:-validation/device/state/deposit-3mm-186.7s-session27.tar.gz}" -C waters; }
+      [ -f waters/dep-3mm/checkpoint.h5 ] || { mkdir -p waters && tar xzf "${DEPOSIT_STATE:-validation/device/state/deposit-3mm-204.3s-session29.tar.gz}" -C waters; }
       left=$(( BUDGET - $(now) - 45 ))
       if [ "$left" -gt 30 ]; then
         OUT="$OUT/deposit" B="${DEPOSIT_B:-$OLD}" SHARE=$left MPS=0 VARIANTS="${DEPOSIT_VARIANT:-dep-3mm}" validation/device/water_variants.sh > res/deposit.log 2>&1
