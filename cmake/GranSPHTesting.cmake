@@ -6,5 +6,6 @@ function(gransph_add_test name)
   add_executable(${name} ${ARGN})
   gransph_backend_sources(${ARGN})
   target_link_libraries(${name} PRIVATE gransph::engine GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # helpers shared by tests
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${name})
 endfunction()

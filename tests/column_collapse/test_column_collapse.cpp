@@ -2,17 +2,17 @@
 // pressure at Point A rising (and not without the contraction term), the dense column's falling, and the loose
 // front moving faster than the dense one.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <memory>
 
 #include "column_collapse_problem.hpp"
 #include "column_collapse_scene.hpp"
 #include "gransph/solver/granular_solver.hpp"
+#include "leaving_particle.hpp"
+#include "scratch_dir.hpp"
 
 using namespace gransph;
 using namespace gransph::problems;
@@ -699,35 +699,10 @@ TEST(ColumnCollapse, EndCheckInDtResumeKeepsTheRebuildDecision) {
   expect_same_state(a, *kept, "resumed with the kept decision");
 }
 
-/// A fresh folder under the temporary directory, removed with everything in it when the object goes.
-struct ScratchDir {
-  std::filesystem::path path;
-  explicit ScratchDir(const std::string& name)
-      : path(std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()))) {
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-};
 static ColumnCollapseConfig loose_6mm() {
   auto c = ColumnCollapseConfig::paper("loose");
   c.dp = 6e-3;
   return c;
-}
-/// Puts the topmost fluid particle of `built` at the top of the domain, moving up at c0 / 2, so that it leaves the
-/// domain in the first step; returns its index.
-static std::size_t send_top_particle_out(ColumnCollapseScene<2>& built) {
-  auto& parts = built.scene.particles;
-  std::size_t top = 0;
-  for (std::size_t i = 0; i < parts.size(); ++i)
-    if (parts.type[i] == static_cast<std::uint8_t>(ParticleType::fluid) && parts.pos[i][1] > parts.pos[top][1]) top = i;
-  parts.pos[top][1] = real(built.scene.domain.hi[1] - 1e-5);
-  parts.vel[top][1] = real(0.5 * built.scene.model.eos.c0);
-  if (!parts.vel_s.empty()) parts.vel_s[top] = parts.vel[top];
-  return top;
 }
 
 // Numerics::end_check_in_dt when a state goes bad: a fluid particle at the top of the domain, moving up at c0 / 2,
@@ -739,7 +714,7 @@ TEST(ColumnCollapse, EndCheckInDtReportsAFailureAtTheStepThatMadeIt) {
   HostParticles<2> states[2];
   for (bool in_dt : {false, true}) {
     auto built = build_column_collapse(loose_6mm());
-    const std::size_t top = send_top_particle_out(built);
+    const std::size_t top = test_support::send_top_particle_out(built.scene);
     const auto& parts = built.scene.particles;
     Numerics n;
     n.integrator = TimeIntegrator::verlet;
@@ -771,13 +746,13 @@ TEST(ColumnCollapse, EndCheckInDtReportsAFailureAtTheStepThatMadeIt) {
 // measurement then raises the error of step 1 and writes no row.
 TEST(ColumnCollapse, ProblemMeasurementChecksTheStateFirst) {
   auto built = build_column_collapse(loose_6mm());
-  send_top_particle_out(built);
+  test_support::send_top_particle_out(built.scene);
   Numerics n;
   n.integrator = TimeIntegrator::verlet;
   Solver s(built.scene.particles, built.scene.domain, built.scene.model, n);
   s.step();
   ASSERT_TRUE(s.end_check_deferred()) << "the step left its check to the next one (else this shows nothing)";
-  const ScratchDir out("gransph_collapse_measure");
+  const test_support::ScratchDir out("gransph_collapse_measure");
   {
     ColumnCollapseProblem problem;  // its series writer flushes on destruction: before the folder goes
     ParamSet params;

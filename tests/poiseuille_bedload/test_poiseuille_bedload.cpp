@@ -23,6 +23,8 @@
 
 #include "gransph/io/checkpoint.hpp"
 #include "gransph/solver/granular_solver.hpp"
+#include "leaving_particle.hpp"
+#include "scratch_dir.hpp"
 #include "ouriemi_metrics.hpp"
 #include "poiseuille_bedload_problem.hpp"
 #include "poiseuille_bedload_scene.hpp"
@@ -178,14 +180,9 @@ TEST(PoiseuilleBedload, StaticStateHasThePaperPorosity) {
 // the state before it measures it: a fluid particle sent out of the top of the domain in the first step gives, at
 // the profile after that step, the watchdog's error for step 1, and no profile of it is written.
 TEST(PoiseuilleBedload, ProblemProfileChecksTheStateFirst) {
-  const fs::path dir = scratch("measure_checks");
-  struct RemoveAtExit {
-    fs::path d;
-    ~RemoveAtExit() {
-      std::error_code ec;
-      fs::remove_all(d, ec);
-    }
-  } remove_at_exit{dir};  // also after an early return; declared before `problem`, whose writers flush as it goes
+  // declared before `problem`, whose writers still flush into the folder as it goes
+  const test_support::ScratchDir scratch_dir("gransph_bedload_measure_checks");
+  const fs::path& dir = scratch_dir.path;
   PoiseuilleBedloadProblem problem;
   ParamSet params;
   problem.declare(params);
@@ -194,14 +191,8 @@ TEST(PoiseuilleBedload, ProblemProfileChecksTheStateFirst) {
   params.set("scene.columns", "10");
   params.set("measure.profile_interval", "1e-9");  // every step is a profile time
   auto scene = problem.build<2>(params);
-  auto& parts = scene.particles;
-  std::size_t top = 0;
-  for (std::size_t i = 0; i < parts.size(); ++i)
-    if (parts.type[i] == 0 && parts.pos[i][1] > parts.pos[top][1]) top = i;
-  parts.pos[top][1] = real(scene.domain.hi[1] - 1e-5);
-  parts.vel[top][1] = real(0.5 * scene.model.eos.c0);
-  parts.vel_s[top] = parts.vel[top];
-  GranularSolver<PoiseuilleBedloadProblem::features<2>> s(parts, scene.domain, scene.model, Numerics{});
+  test_support::send_top_particle_out(scene);
+  GranularSolver<PoiseuilleBedloadProblem::features<2>> s(scene.particles, scene.domain, scene.model, Numerics{});
   problem.on_step<2>(s, params, dir);  // the set-up and profile 0, of the initial state (still in the domain)
   ASSERT_TRUE(fs::exists(dir / "profile_0000.csv"));
   s.step();

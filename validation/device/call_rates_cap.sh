@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Session 29's device call: the register cap of the 2D rates pass (GRANSPH_GRANULAR_RATES_2D_MIN_BLOCKS, a build
-# option: 5 or 6 resident blocks of 128 threads per SM, i.e. at most 96 or 80 registers, against the compiler's 106),
-# and the step's kernels under Nsight Compute with the L2 kept between kernels (NCU_CACHE=none) and flushed (ncu's
-# default), so that the breakdown is the one the replayed graph sees. Parts, in order:
+# option at 6976d0f, removed after this call: 5 or 6 resident blocks of 128 threads per SM, i.e. at most 96 or 80
+# registers, against the compiler's 106), and the step's kernels under Nsight Compute with the L2 kept between
+# kernels (NCU_CACHE=none) and flushed (ncu's default), so that the breakdown is the one the step sees. Parts, in order:
 #   1. Nsight Compute of the 2D loose column at 1 mm, leapfrog, 12 launches after NCU_SKIP (three steps): B warm and
 #      cold, each cap variant warm; into $OUT/ncu;
 #      then SPHERIC's step kernels (the list build among them), warm, on B;
