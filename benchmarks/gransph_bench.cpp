@@ -19,6 +19,7 @@
 #include "dry_collapse_problem.hpp"
 #include "gransph/build_info.hpp"
 #include "gransph/core/profiler.hpp"
+#include "gransph/solver/deferred_check.hpp"
 #include "gransph/solver/solver_output.hpp"
 #include "hydrostatic_problem.hpp"
 #include "poiseuille_problem.hpp"
@@ -150,15 +151,21 @@ bench::Record run_case(const P& problem, ParamSet& params, const bench::Options&
     solver = SolverOutput<Solver>::make(scene, scene.particles, numerics_from(params));
   }
   Solver& s = *solver;
-  // One step of the driver's loop without frame or checkpoint output: the solver step, then the problem's hook
-  // (a gate, the problem's own measurements every output.probe_interval).
-  auto one_step = [&] {
-    s.step();
-    profile::Scope prof("stage:problem hook");
-    problem.template on_step<D>(s, params, tmp);
+  // `count` steps of the driver's loop without frame or checkpoint output: the solver advances to the problem's
+  // next event (a gate, its own measurements every output.probe_interval), where the problem's hook runs. With
+  // launch-ahead (GranularSolver::advance) the steps in between are launched before the last one is read back, as
+  // in the problem binary.
+  auto run_steps = [&](long long count) {
+    for (long long done = 0; done < count;) {
+      const double horizon = problem.template next_event<D>(s, params);
+      done += static_cast<long long>(
+          advance_solver(s, 0, horizon, static_cast<std::uint64_t>(count - done), [] { return true; }));
+      profile::Scope prof("stage:problem hook");
+      problem.template on_step<D>(s, params, tmp);
+    }
   };
   problem.template on_step<D>(s, params, tmp);
-  for (long long k = 0; k < o.warmup; ++k) one_step();
+  run_steps(o.warmup);
   device_synchronize("benchmark warm-up");
 
   bench::Record r;
@@ -185,7 +192,7 @@ bench::Record run_case(const P& problem, ParamSet& params, const bench::Options&
   for (long long rep = 0; rep < o.repeats; ++rep) {
     const std::uint64_t builds_rep = s.neighbour_builds();
     timer.start();
-    for (long long k = 0; k < o.steps; ++k) one_step();
+    run_steps(o.steps);
     const double sec = timer.stop();
     wall += sec;
     ms.push_back(1e3 * sec / double(o.steps));
@@ -214,7 +221,7 @@ bench::Record run_case(const P& problem, ParamSet& params, const bench::Options&
     profile::set_enabled(true);
     Timer pt;
     pt.start();
-    for (long long k = 0; k < o.steps; ++k) one_step();
+    run_steps(o.steps);
     r.profiled_ms_per_step = 1e3 * pt.stop() / double(o.steps);
     profile::set_enabled(false);
     for (const auto& e : profile::entries())

@@ -62,6 +62,9 @@ struct GranularVerletStep {
   bool write_state = false;
   const real* strain_s = nullptr;  ///< kLagged: ||S_s|| of this step's rates pass
   const real* strain_f = nullptr;  ///< kLagged with Turbulence: ||S_f||
+  /// dt^{n-1} in the step record of the step before, when this step was launched before the host had read it
+  /// (GranularSolver::advance; else null and dt_prev holds it): the same double, so the same bits.
+  const double* dt_prev_on_device = nullptr;
   GRANSPH_HD void operator()(index_t a) const {
     if (step.skip()) return;  // the dt chosen on the device collapsed: the state stays as it is
     const real dt = step.value();
@@ -72,7 +75,7 @@ struct GranularVerletStep {
       if (norm2(uw) > real(0)) p.pos[a] = p.pos[a] + uw * dt;
       return;
     }
-    const real span = euler ? dt : dt_prev + dt;
+    const real span = euler ? dt : (dt_prev_on_device ? real(*dt_prev_on_device) : dt_prev) + dt;
     // Every load first, every store after them (leapfrog_chain_start says why).
     // rho~
     const real rho_n = p.rho[a];

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <ostream>
 #include <sstream>
@@ -239,6 +240,19 @@ class ColumnCollapseProblem : public Problem {
       io::write_text_file_atomic(out / name, csv.str());
       ++next_profile_;
     }
+  }
+
+  /// The earliest time on_step acts: the gate's next move, the next sample of the series, the next profile (each
+  /// with on_step's own tolerance); before the first on_step, at once.
+  template <int D, class S>
+  double next_event(const S&, const ParamSet&) const {
+    if (!config_ || !series_) return -std::numeric_limits<double>::infinity();
+    const ColumnCollapseConfig& c = *config_;
+    double t = next_sample_ - 2e-12;
+    if (next_profile_ < profile_times_.size()) t = std::min(t, profile_times_[next_profile_] - 2e-12);
+    if (gate_last_ > gate_first_ && !gate_done_)
+      t = std::min(t, gate_moving_ ? c.gate_open_time + c.gate_withdraw_time : c.gate_open_time);
+    return t;
   }
 
   template <int D, class S>

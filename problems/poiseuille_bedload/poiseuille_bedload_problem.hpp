@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -161,6 +162,12 @@ class PoiseuilleBedloadProblem : public Problem {
     const long long k = std::max(next_k_, index_of(s.time()));
     measure(s, out, k);
     set_next(k + 1);
+  }
+
+  /// The earliest time on_step measures (the next profile time; before the first on_step, at once).
+  template <int D, class S>
+  double next_event(const S&, const ParamSet&) const {
+    return history_ ? next_time_ : -std::numeric_limits<double>::infinity();
   }
 
   /// The last state as profile_final.csv, and as a history row unless the last row is of the same step.

@@ -73,6 +73,11 @@ void declare_engine_parameters(ParamSet& p, double default_end_time, double defa
              "inside the next step's dt reduction, one pass per step fewer (the same dt; a failure still stops the run "
              "at the step that made it; the rebuild decision comes one step later with that step's motion added; not "
              "with gpu.fused_end_reduction or a fixed dt checked every few steps; see docs/performance.md)");
+  p.add_bool("gpu.launch_ahead", true,
+             "granular scenes, with gpu.end_check_in_dt: launch each step before the record of the step before is "
+             "read back, between the run loop's outputs and the problem's own events, so the GPU does not wait for "
+             "the host (the rebuild decision then comes two steps late, with two steps' motion added: a few more "
+             "rebuilds; the same bits whether or not a step was launched early; see docs/performance.md)");
   p.add_int("gpu.lanes", 0, "-",
             "GPU threads per particle in the neighbour loops (1, 2, 4 ... 32: a team shares the loop; 0 = by size: 4 "
             "below 65 536 particles, 2 below 2 097 152 (3D: 4), else 1; ignored on the CPU; see docs/performance.md)",
@@ -143,6 +148,7 @@ Numerics numerics_from(const ParamSet& p) {
   n.dt_on_device = p.boolean("gpu.dt_on_device");
   n.fused_end_reduction = p.boolean("gpu.fused_end_reduction");
   n.end_check_in_dt = p.boolean("gpu.end_check_in_dt");
+  n.launch_ahead = p.boolean("gpu.launch_ahead");
   auto check_lanes = [](const char* key, int value, bool zero_is_auto) {
     if (zero_is_auto && value == 0) return;
     if (!valid_lane_count(value))

@@ -30,6 +30,7 @@ set(GRANSPH_CLI_CASES
     collapse_resume_verlet
     collapse_resume_lagged_strain
     collapse_resume_end_check_in_dt
+    collapse_launch_ahead_outputs
     resume_vtp
     spheric_smoke)
 

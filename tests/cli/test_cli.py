@@ -603,6 +603,45 @@ class CliCase(unittest.TestCase):
             self.expect_collapse_resume(["--time.fixed_dt_check_interval", "1", "--sph.cell_skin", "0.01"] + extra,
                                         tag="v" if extra else "m")
 
+    def test_collapse_launch_ahead_outputs(self):
+        """gpu.launch_ahead: the run loop advances the solver to its next output or the problem's next event (the
+        gate, collapse.csv's samples, the profiles), launching each step before the one before is read back. With
+        the lists rebuilt at every step (so that the decisions launch-ahead changes play no part) and an adaptive dt,
+        the frames, collapse.csv, the profiles and the last state are those of the run that steps one at a time:
+        nothing is written a step late, and no step is launched past an output."""
+        if h5py is None:
+            raise unittest.SkipTest("h5py")
+        common = ["--scene.dp", "0.008", "--scene.flume_length", "0.3", "--sph.rebuild", "always",
+                  "--time.integrator", "verlet", "--output.frame_interval", "0.004", "--output.probe_interval",
+                  "0.0013", "--output.checkpoint_interval", "0", "--measure.profile_times", "0,0.0051,0.0117",
+                  "--time.end", "0.012"]
+        a, b = self.cwd / "la_on", self.cwd / "la_off"
+        ra = self.run_bin("column_collapse", *common, "--gpu.launch_ahead", "true", "-o", a)
+        self.check_rc(ra, 0)
+        self.check_rc(self.run_bin("column_collapse", *common, "--gpu.launch_ahead", "false", "-o", b), 0)
+        ahead = re.search(r"(\d+) steps launched ahead", ra.out)
+        self.check(ahead is not None and int(ahead.group(1)) > 20,
+                   f"the run with launch-ahead launched no (or few) steps ahead: {ra.out}")
+        rows_a = (a / "collapse.csv").read_text()
+        rows_b = (b / "collapse.csv").read_text()
+        print(f"  collapse.csv: {len(rows_a.splitlines())} lines with launch-ahead, {len(rows_b.splitlines())} without")
+        self.check(rows_a == rows_b, "collapse.csv differs with launch-ahead")
+        for name in ("profile_t0.005.csv", "profile_t0.012.csv"):
+            self.check((a / name).exists() and (a / name).read_text() == (b / name).read_text(),
+                       f"{name} differs with launch-ahead (or is missing)")
+        fa, fb = frame_files(a), frame_files(b)
+        self.check([f.name for f in fa] == [f.name for f in fb], f"other frames: {[f.name for f in fa]} against "
+                   f"{[f.name for f in fb]}")
+        for x, y in zip(fa, fb):
+            with h5py.File(x, "r") as ha, h5py.File(y, "r") as hb:
+                self.check(dict(ha.attrs) .keys() == dict(hb.attrs).keys(), f"{x.name}: other attributes")
+                for key in ("time", "step"):
+                    if key in ha.attrs:
+                        self.check(np.array_equal(ha.attrs[key], hb.attrs[key]), f"{x.name}: other {key}")
+                same = all(ha[n][()].tobytes() == hb[n][()].tobytes() for n in ("id", "position", "velocity"))
+                self.check(same, f"{x.name}: the state differs with launch-ahead")
+        print(f"  {len(fa)} frames, the same steps, times and bits")
+
     def expect_collapse_resume(self, extra, tag=""):
         if h5py is None:
             raise unittest.SkipTest("h5py")

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <memory>
 
@@ -612,9 +613,14 @@ double largest_displacement(const Solver& s) {
 // collapsing column with both integrators, with a thin skin (0.005) so that there are many decisions (a failure would
 // mean pairs the lists miss). The price is a few rebuilds more than the check in its own pass makes: at most 1.5x as
 // many here.
+// With launch-ahead (the default) the decision comes one step later still, from the record of step n for step n + 2,
+// whether or not step n + 1 was launched early (LaunchAhead* below): the same holds, at some more rebuilds.
 TEST(ColumnCollapse, EndCheckInDtKeepsTheListsValid) {
+  for (const bool ahead : {false, true})
   for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
-    const char* what = integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint";
+    const std::string label = std::string(integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint") +
+                              (ahead ? ", launch-ahead" : "");
+    const char* what = label.c_str();
     auto c = ColumnCollapseConfig::paper("loose");
     c.dp = 6e-3;
     auto built = build_column_collapse(c);
@@ -622,8 +628,10 @@ TEST(ColumnCollapse, EndCheckInDtKeepsTheListsValid) {
     with.integrator = without.integrator = integrator;
     with.cell_skin = without.cell_skin = 0.005;  // a thin skin: many rebuild decisions in 300 steps
     without.end_check_in_dt = false;
+    with.launch_ahead = ahead;
     Solver a(built.scene.particles, built.scene.domain, built.scene.model, with);
     Solver b(built.scene.particles, built.scene.domain, built.scene.model, without);
+    ASSERT_EQ(a.ahead(), ahead) << what;
     double worst = 0;
     int checked = 0;
     for (int k = 0; k < 300; ++k) {
@@ -667,10 +675,10 @@ TEST(ColumnCollapse, EndCheckInDtResumeKeepsTheRebuildDecision) {
   n.integrator = TimeIntegrator::verlet;
   n.cell_skin = 0.005;
   Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
-  auto restored = [&](int due) {
+  auto restored = [&](int due, int due_after = -1) {
     auto r = std::make_unique<Solver>(a.snapshot(), built.scene.domain, built.scene.model, n);
     r->set_clock(a.time(), a.steps(), a.dt());
-    r->restore_neighbour_reference(a.neighbour_reference(), due);
+    r->restore_neighbour_reference(a.neighbour_reference(), due, due_after);
     return r;
   };
   int at = -1;
@@ -679,7 +687,9 @@ TEST(ColumnCollapse, EndCheckInDtResumeKeepsTheRebuildDecision) {
     if (k >= 20 && restored(-1)->neighbour_rebuild_due() != a.neighbour_rebuild_due()) at = k;
   }
   ASSERT_GE(at, 0) << "no step whose kept decision differs from its state's";
-  auto kept = restored(a.neighbour_rebuild_due() ? 1 : 0);
+  // with launch-ahead (the default) the decision for the step after the next one too
+  ASSERT_GE(a.neighbour_rebuild_due_after(), 0);
+  auto kept = restored(a.neighbour_rebuild_due() ? 1 : 0, a.neighbour_rebuild_due_after());
   auto decided = restored(-1);
   EXPECT_EQ(kept->neighbour_rebuild_due(), a.neighbour_rebuild_due());
   const std::uint64_t a0 = a.neighbour_builds(), k0 = kept->neighbour_builds(), d0 = decided->neighbour_builds();
@@ -709,10 +719,12 @@ static ColumnCollapseConfig loose_6mm() {
 // leaves it in the first step. The check in its own pass stops the run at the end of that step; with the check in
 // the next step's dt reduction that step is held on the device (its update does nothing) and the failure is reported
 // the same: the same message (step 1, its time, the particle), and the same state, that of step 1.
+// With launch-ahead, advance() launches step 3 before step 2's record is read: step 3 is held too (its record's
+// `previous` was held), and the failure and the state are again those of step 1.
 TEST(ColumnCollapse, EndCheckInDtReportsAFailureAtTheStepThatMadeIt) {
-  std::string messages[2];
-  HostParticles<2> states[2];
-  for (bool in_dt : {false, true}) {
+  std::string messages[3];
+  HostParticles<2> states[3];
+  for (int in_dt : {0, 1, 2}) {
     auto built = build_column_collapse(loose_6mm());
     const std::size_t top = test_support::send_top_particle_out(built.scene);
     const auto& parts = built.scene.particles;
@@ -721,22 +733,93 @@ TEST(ColumnCollapse, EndCheckInDtReportsAFailureAtTheStepThatMadeIt) {
     n.end_check_in_dt = in_dt;
     Solver s(parts, built.scene.domain, built.scene.model, n);
     try {
-      for (int k = 0; k < 5; ++k) s.step();
+      if (in_dt == 2) {
+        s.advance(std::numeric_limits<double>::infinity(), 5);
+      } else {
+        for (int k = 0; k < 5; ++k) s.step();
+      }
       ADD_FAILURE() << "no NumericalError for a particle leaving the domain";
     } catch (const NumericalError& e) {
       messages[in_dt] = e.what();
     }
     EXPECT_EQ(s.steps(), 1u) << in_dt;
+    EXPECT_EQ(s.steps_launched_ahead(), in_dt == 2 ? 1u : 0u) << in_dt;
     EXPECT_NE(messages[in_dt].find("numerical failure at step 1"), std::string::npos) << messages[in_dt];
     EXPECT_NE(messages[in_dt].find("particle id " + std::to_string(parts.id[top])), std::string::npos)
         << messages[in_dt];
     states[in_dt] = by_id(s.snapshot());
   }
-  EXPECT_EQ(messages[0], messages[1]);
-  EXPECT_TRUE(same_bits(states[0].pos, states[1].pos));
-  EXPECT_TRUE(same_bits(states[0].vel, states[1].vel));
-  EXPECT_TRUE(same_bits(states[0].vel_s, states[1].vel_s));
-  EXPECT_TRUE(same_bits(states[0].solid_volume, states[1].solid_volume));
+  for (int k : {1, 2}) {
+    EXPECT_EQ(messages[0], messages[k]) << k;
+    EXPECT_TRUE(same_bits(states[0].pos, states[k].pos)) << k;
+    EXPECT_TRUE(same_bits(states[0].vel, states[k].vel)) << k;
+    EXPECT_TRUE(same_bits(states[0].vel_s, states[k].vel_s)) << k;
+    EXPECT_TRUE(same_bits(states[0].solid_volume, states[k].solid_volume)) << k;
+  }
+}
+
+// Numerics::launch_ahead: advance() launches each step before the record of the one before is read back. The rebuild
+// decisions are made from the same records whether or not it did, so 300 steps of the collapsing column in one
+// advance() give the same bits, dt, clock and rebuilds as 300 step() calls, with both integrators and a thin skin
+// (many decisions); nearly every step was launched ahead.
+TEST(ColumnCollapse, LaunchAheadGivesTheSameBitsAsSteppingOneByOne) {
+  for (TimeIntegrator integrator : {TimeIntegrator::midpoint, TimeIntegrator::verlet}) {
+    const char* what = integrator == TimeIntegrator::verlet ? "leapfrog" : "midpoint";
+    auto built = build_column_collapse(loose_6mm());
+    Numerics n;
+    n.integrator = integrator;
+    n.cell_skin = 0.005;
+    Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
+    Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
+    ASSERT_TRUE(a.ahead()) << what;
+    EXPECT_EQ(a.advance(std::numeric_limits<double>::infinity(), 300), 300u) << what;
+    for (int k = 0; k < 300; ++k) b.step();
+    EXPECT_EQ(a.steps(), 300u) << what;
+    EXPECT_GE(a.steps_launched_ahead(), 280u) << what;
+    EXPECT_EQ(b.steps_launched_ahead(), 0u) << what;
+    EXPECT_EQ(a.time(), b.time()) << what;
+    EXPECT_EQ(a.dt_adaptive(), b.dt_adaptive()) << what;
+    EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds()) << what;
+    EXPECT_GT(a.neighbour_builds(), 10u) << what;
+    EXPECT_EQ(a.neighbour_rebuild_due(), b.neighbour_rebuild_due()) << what;
+    EXPECT_EQ(a.neighbour_rebuild_due_after(), b.neighbour_rebuild_due_after()) << what;
+    expect_same_state(a, b, what);
+  }
+}
+
+// advance() stops at the first step that ends at or after its horizon, as a loop of step() calls that looks at the
+// clock after every step does: a step launched ahead never runs past it (the acoustic bound on dt says the step before
+// it ends short of the horizon). Horizons at step ends, between them and a step's length apart, on the leapfrog
+// column; the same steps and, at the end, the same bits. A keep_going() that says stop ends the advance after that
+// step or (one was launched ahead already) the next.
+TEST(ColumnCollapse, LaunchAheadStopsAtTheHorizon) {
+  auto built = build_column_collapse(loose_6mm());
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  Solver ref(built.scene.particles, built.scene.domain, built.scene.model, n);
+  std::vector<double> t{0};
+  for (int k = 0; k < 220; ++k) {
+    ref.step();
+    t.push_back(ref.time());
+  }
+  // horizon -> the steps after which a loop of step() calls stops
+  const std::vector<std::pair<double, std::uint64_t>> stops{
+      {t[13], 13}, {0.5 * (t[40] + t[41]), 41}, {std::nextafter(t[42], 0.0), 42}, {t[97], 97},
+      {0.5 * (t[97] + t[98]), 98}, {t[150] + 1e-15, 151}, {t[200], 200}};
+  Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
+  for (const auto& [horizon, steps] : stops) {
+    a.advance(horizon, 1000);
+    ASSERT_EQ(a.steps(), steps) << "horizon " << horizon;
+    ASSERT_EQ(a.time(), t[steps]);
+  }
+  EXPECT_GT(a.steps_launched_ahead(), 150u);
+  int asked = 0;
+  const std::uint64_t made = a.advance(std::numeric_limits<double>::infinity(), 1000, [&] { return ++asked < 5; });
+  EXPECT_EQ(made, a.steps() - 200);
+  EXPECT_TRUE(made == 5 || made == 6) << made;
+  EXPECT_EQ(a.advance(std::numeric_limits<double>::infinity(), 220 - a.steps()), 220 - 200 - made);
+  EXPECT_EQ(a.steps(), 220u);
+  expect_same_state(a, ref, "advanced to horizons");
 }
 
 // The problem's own measurements (collapse.h5 at its sampling grid, the profiles at measure.profile_times) need not

@@ -249,6 +249,52 @@ TEST(Conservation, NanSolidWaveSpeedMakesTheTimeStepNan) {
   EXPECT_TRUE(time_step_collapsed(rule, bad));
 }
 
+/// Writes a record's collapsed flag and its maxima (|u|^2, |a|^2, nu, solid wave speed^2; end check passed) on the
+/// device, for the test below.
+struct SetRecord {
+  StepRecord<4>* rec;
+  int collapsed;
+  GRANSPH_HD void operator()(index_t) const {
+    rec->collapsed = collapsed;
+    const double m[4] = {0.01, 1.0, 1e-3, 9.0};
+    for (int k = 0; k < 4; ++k) {
+      rec->dt_maxima.v[k] = m[k];
+      rec->end.v[k] = 0;
+    }
+  }
+};
+
+// A step launched before the record of the step before was read (GranularSolver::advance with launch-ahead) is held
+// when that step collapsed or was held (`previous`), whatever its own dt: the state then stays the one the host
+// reports the failure with. Its own limits are kept in the record; the host reads it back by post() and collect().
+TEST(Conservation, DeviceStepChoiceHoldsAStepAfterAHeldOne) {
+  StepRecordBuffer<4> rec;
+  const DtRule rule{0.25, 0.25, 0.125, 0.0, 1e-12};
+  auto choose = [&](int previous_collapsed, bool with_previous) {
+    parallel_for("set_previous", 1, SetRecord{rec.data(0), previous_collapsed});
+    parallel_for("set_this", 1, SetRecord{rec.data(1), 0});
+    ChooseStepOnDevice<4> c{rec.data(1), rule, 1e-3, 40.0, 0.0};
+    c.hold_on_failed_end = true;
+    c.speed_bound2 = 1600.0;
+    c.previous = with_previous ? rec.data(0) : nullptr;
+    parallel_for("choose", 1, c);
+    rec.post(1);
+    return rec.collect(1);
+  };
+  const StepRecord<4> ok = choose(0, true);
+  EXPECT_EQ(ok.collapsed, 0);
+  EXPECT_EQ(ok.dt, time_step_limits(rule, 1e-3, 40.0, 0.1, 1.0, 1e-3).dt);
+  for (int before : {1, 2, 3}) {
+    const StepRecord<4> r = choose(before, true);
+    EXPECT_EQ(r.collapsed, 3) << before;
+    EXPECT_EQ(r.dt, ok.dt) << before;
+  }
+  EXPECT_EQ(choose(1, false).collapsed, 0);  // launched after the record was read: no previous to follow
+  EXPECT_EQ(rec.read(1).collapsed, 0);
+  rec.clear();
+  EXPECT_EQ(rec.read(0).dt, 0.0);
+}
+
 // The driver checks the initial state before its first frame: a non-finite particle is reported, not written.
 TEST(Conservation, CheckStateNamesANonFiniteInitialParticle) {
   auto s = periodic_box<2>(20, 13);

@@ -96,6 +96,12 @@ struct Numerics {
   /// one an output reads) is checked apart (GranularSolver::check_deferred). Not with gpu.fused_end_reduction, nor
   /// with a fixed dt whose adaptive limit is checked only every few steps (fixed_dt_check_interval > 1).
   bool end_check_in_dt = true;
+  /// Granular scenes with end_check_in_dt and a known bound on dt (the acoustic limit cfl h / c0, or the fixed dt):
+  /// GranularSolver::advance() launches step n + 1 before it reads step n's record back, so the GPU does not wait
+  /// for the host between steps. The rebuild decision for step n + 2 then comes from the record of step n (its reach
+  /// bounding two steps of motion: NeighbourMaintenance::decide_ahead), by step() and advance() alike, so both give
+  /// the same bits. Off: the decision one step late (end_check_in_dt alone), and advance() waits after every step.
+  bool launch_ahead = true;
 
   /// The skin rule's margin (skin_margin_steps, or by the integrator when it is negative).
   double skin_margin_for(TimeIntegrator i) const {
@@ -318,6 +324,8 @@ class FluidSolver {
   const index_t* cell_end() const { return nb_.cell_end(); }
   /// True when the next step starts with a rebuild (the skin rule found the lists too stale).
   bool neighbour_rebuild_due() const { return nb_.due(); }
+  /// The decision for the step after the next one: -1, none (only granular scenes launch steps ahead).
+  int neighbour_rebuild_due_after() const { return -1; }
 
   /// Runs the watchdog on the present state (e.g. the initial one, before anything is written): throws
   /// NumericalError naming the first bad particle.
@@ -330,8 +338,9 @@ class FluidSolver {
   std::vector<Vec<D, real>> neighbour_reference() const { return nb_.reference(); }
   /// Restores the neighbour lists of a checkpoint (call after set_clock) so the resumed run is bit-identical.
   /// `due`: the checkpoint's rebuild decision (neighbour_rebuild_due()), or -1 (an older checkpoint): decided from
-  /// the state, as the step that wrote it did.
-  void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref, int due = -1) {
+  /// the state, as the step that wrote it did. (`due_after` is for granular scenes' launch-ahead; unused here.)
+  void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref, int due = -1, int due_after = -1) {
+    (void)due_after;
     nb_.restore(store_, ref, due);
     walls_.update(store_.view().type, n_);
     records_current_ = false;

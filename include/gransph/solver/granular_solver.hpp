@@ -93,6 +93,14 @@ class GranularSolver {
     resolve_teams(num_, n_, walls, 2);
     walls_.configure(num_.wall_list > 0 ? walls : 0);  // the list only where the wall passes use it
     walls_.update(store_.view().type, n_);
+    // Numerics::launch_ahead needs a bound on dt: the fixed dt, or the acoustic limit cfl h / c0 (its wave speed is
+    // max(c0, the solid's) and the largest speed adds to it, so the device's dt is never above this, to the bit).
+    if (num_.fixed_dt > 0)
+      dt_bound_ = num_.fixed_dt;
+    else if (kTwoPhase && m_.eos.c0 > 0)
+      dt_bound_ = num_.cfl_acoustic * double(m_.h) / double(m_.eos.c0);
+    ahead_ = num_.launch_ahead && num_.dt_on_device && num_.end_check_in_dt_reduction() &&
+             !implicit_solve_after_corrector() && dt_bound_ > 0 && std::isfinite(dt_bound_);
     // Derived fields; the fluid and relative-motion ones only in two-phase scenes.
     for (auto* b : {&phi_s_, &p_s_, &eta_s_, &gammadot_, &sound2_, &nu_dt_}) {
       b->resize(n_);
@@ -133,24 +141,46 @@ class GranularSolver {
     }
   }
 
+  /// One step: launched, then its record read back and checked (the clock and the step count advance).
   void step() {
-    if (leapfrog()) {
-      leapfrog_step();
-      return;
-    }
-    if (nb_.due()) rebuild_neighbours();
-    evaluate();
-    choose_dt();
-    stage(0.5, 0);
-    evaluate();
-    // With the dt on the device and gpu.fused_end_reduction (never with an implicit solve, which changes the state
-    // after the corrector), the end-of-step reduction runs in the corrector's kernel.
-    const bool reduced = num_.fused_end(dt_on_device_) && !implicit_solve_after_corrector() && !end_in_dt_;
-    stage(1.0, 1, reduced);
-    if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
-    if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_), drag_beta_.allocated());
-    end_of_step(reduced);  // advances time and the step count
+    launch_step();
+    finish_step();
   }
+
+  /// Steps until the clock reaches `horizon` (the first step that ends at or after it is the last), `max_steps` are
+  /// done, or `keep_going()` (asked after every step) says stop; returns the steps made. The caller promises not to
+  /// look at the state in between, so with Numerics::launch_ahead (ahead()) each step is launched before the record
+  /// of the one before is read back, where the acoustic bound on dt shows that the clock will still be short of the
+  /// horizon after that one, and the GPU does not wait for the host between steps. The same bits as as many step()
+  /// calls. A failure (NumericalError) is reported at the step that made it, as by step(); a step launched after it
+  /// was held on the device and changed nothing.
+  template <class KeepGoing>
+  std::uint64_t advance(double horizon, std::uint64_t max_steps, KeepGoing&& keep_going) {
+    std::uint64_t done = 0;
+    bool go = true;
+    try {
+      while (done < max_steps) {
+        if (pending_ == 0) launch_step();
+        if (go && ahead_ && done + 1 < max_steps && nb_.next_decided() && time_ + dt_bound_ < horizon) launch_step();
+        finish_step();
+        ++done;
+        go = keep_going();
+        if (pending_ == 0 && (!go || !(time_ < horizon))) break;
+      }
+    } catch (...) {
+      pending_ = 0;  // a step launched after the failing one was held: nothing of it is left to read
+      throw;
+    }
+    return done;
+  }
+  std::uint64_t advance(double horizon, std::uint64_t max_steps) {
+    return advance(horizon, max_steps, [] { return true; });
+  }
+  /// Whether advance() launches steps ahead (Numerics::launch_ahead, with the end-of-step check in the dt reduction
+  /// and a bound on dt: the acoustic limit cfl h / c0 or the fixed dt).
+  bool ahead() const { return ahead_; }
+  /// Steps launched before the record of the step before them was read back (advance() with launch-ahead).
+  std::uint64_t steps_launched_ahead() const { return launched_ahead_; }
 
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
@@ -166,6 +196,9 @@ class GranularSolver {
   /// True when the next step starts with a rebuild (saved in checkpoints: with Numerics::end_check_in_dt it was
   /// decided from the state of the step before, which a resumed run does not have).
   bool neighbour_rebuild_due() const { return nb_.due(); }
+  /// Numerics::launch_ahead: the rebuild decision for the step after the next one (1, 0, or -1 not made yet), also
+  /// saved in checkpoints; -1 without launch-ahead.
+  int neighbour_rebuild_due_after() const { return ahead_ ? nb_.due_after() : -1; }
   /// The rebuild threshold h skin [m]: the largest displacement from the reference positions the lists allow.
   double neighbour_threshold() const { return nb_.threshold(); }
   /// Numerics::end_check_in_dt: the watchdog over the current state, when the last step left its check to the next
@@ -339,8 +372,10 @@ class GranularSolver {
   /// Restores the neighbour lists of a checkpoint (call after set_clock) so the resumed run is bit-identical.
   /// `due`: the checkpoint's rebuild decision (neighbour_rebuild_due()), or -1 (an older checkpoint): decided from
   /// the state, as the step that wrote it did without Numerics::end_check_in_dt.
-  void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref, int due = -1) {
+  /// `due_after`: with launch-ahead, the checkpoint's neighbour_rebuild_due_after(), or -1 (none kept).
+  void restore_neighbour_reference(const std::vector<Vec<D, real>>& ref, int due = -1, int due_after = -1) {
     nb_.restore(store_, ref, due);
+    if (ahead_ && due >= 0) nb_.set_due_after(due_after);
     state_current_ = false;
     walls_.update(store_.view().type, n_);
     if (nb_.due() || due >= 0) return;  // rebuilt, or the checkpoint's own decision
@@ -351,6 +386,7 @@ class GranularSolver {
     time_ = t;
     steps_ = s;
     dt_ = dt;
+    record_.clear();
   }
 
   /// Sets the prescribed velocity of the wall particles whose id is in [first, last) (a moving gate); walls move
@@ -747,17 +783,75 @@ class GranularSolver {
  private:
   /// True when the step is the one-evaluation leapfrog (Numerics::integrator = verlet, two_phase_verlet.cuh).
   bool leapfrog() const { return num_.integrator == TimeIntegrator::verlet; }
-  /// One leapfrog step: one rates evaluation, then one update (with the end-of-step reduction in its kernel when the
-  /// dt is on the device); a forward Euler step at every multiple of Numerics::euler_interval_for() and where there
-  /// is no level n - 1 (a fresh scene, or a checkpoint of a midpoint run). Checkpoints keep level n - 1, so a
-  /// resumed run is bit-identical to the uninterrupted one.
-  void leapfrog_step() {
-    const double dt_prev = dt_;  // the last step's dt: choose_dt() overwrites dt_ on the host path
-    if (nb_.due()) rebuild_neighbours();
+  /// What finish_step() needs to know of a launched step (one per record slot).
+  struct Launched {
+    bool reduced = false;       // the end-of-step reduction ran in the update's kernel (or its own pass)
+    bool dt_on_device = false;  // the dt is in the record, read back by finish_step()
+    bool end_in_dt = false;     // the record's end-of-step check is of the state the step started from
+  };
+  /// Launches the next step (the one after those launched and not yet finished): the rebuild its decision asks
+  /// for, the evaluation(s), the dt and the update, and the asynchronous copy of its record. `pending_` > 0: it is
+  /// launched early, before the step before it was read back (advance()).
+  void launch_step() {
+    const bool early = pending_ > 0;
+    const std::uint64_t number = steps_ + static_cast<std::uint64_t>(pending_) + 1;
+    const int slot = static_cast<int>(number % StepRecordBuffer<4>::kSlots);
+    const StepRecord<4>* previous = early ? record_.data(1 - slot) : nullptr;
+    if (early) ++launched_ahead_;
+    bool rebuilt = false;
+    if (nb_.due()) {
+      rebuild_neighbours();
+      rebuilt = true;
+    }
+    if (ahead_) nb_.launched(rebuilt);
+    Launched& l = launched_[slot];
+    l = Launched{};
+    if (leapfrog()) {
+      leapfrog_launch(slot, previous, l);
+    } else {
+      evaluate();
+      choose_dt(slot, previous);
+      stage(0.5, 0, false, slot);
+      evaluate();
+      // With the dt on the device and gpu.fused_end_reduction (never with an implicit solve, which changes the
+      // state after the corrector), the end-of-step reduction runs in the corrector's kernel.
+      l.reduced = num_.fused_end(dt_on_device_) && !implicit_solve_after_corrector() && !end_in_dt_;
+      stage(1.0, 1, l.reduced, slot);
+      if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
+      if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_), drag_beta_.allocated());
+    }
+    l.dt_on_device = dt_on_device_;
+    l.end_in_dt = end_in_dt_;
+    if (dt_on_device_) {
+      if (!l.reduced && !end_in_dt_)
+        transform_reduce_index_into(n_, EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
+                                    Maxima<4>::filled(0), MaxOf<4>(), record_.end(slot));
+      record_.post(slot);
+    }
+    ++pending_;
+  }
+  /// Finishes the oldest launched step: reads its record (waiting for it), checks it and advances the clock.
+  void finish_step() {
+    const std::uint64_t number = steps_ + 1;
+    const int slot = static_cast<int>(number % StepRecordBuffer<4>::kSlots);
+    --pending_;
+    end_of_step(slot, launched_[slot]);
+  }
+  /// One leapfrog step, launched: one rates evaluation, then one update (with the end-of-step reduction in its
+  /// kernel when the dt is on the device and gpu.fused_end_reduction); a forward Euler step at every multiple of
+  /// Numerics::euler_interval_for() and where there is no level n - 1 (a fresh scene, or a checkpoint of a midpoint
+  /// run). Checkpoints keep level n - 1, so a resumed run is bit-identical to the uninterrupted one. `previous`: the
+  /// record of the step before when this one is launched early (its dt is then read there).
+  void leapfrog_launch(int slot, const StepRecord<4>* previous, Launched& launched) {
+    const double dt_prev = dt_;  // the last step's dt (when it was read back: else in `previous`)
     evaluate();
-    choose_dt();
-    const bool euler = num_.leapfrog_euler(steps_, leapfrog_has_prev_, dt_prev, true);
+    choose_dt(slot, previous);
+    // A step launched early follows one that did not collapse (else it is held): its dt was positive.
+    const bool euler = num_.leapfrog_euler(steps_ + static_cast<std::uint64_t>(pending_), leapfrog_has_prev_,
+                                           previous ? 1.0 : dt_prev, true);
     const bool reduced = num_.fused_end(dt_on_device_) && !end_in_dt_;  // (the leapfrog has no implicit solve)
+    launched.reduced = reduced;
+    const double* dt_prev_on_device = previous ? record_.dt(1 - slot) : nullptr;
     const kernels::GranularLeapfrogView<D> l{store_.vel0.data(),          store_.vel_s0.data(),
                                              store_.rho0.data(),          store_.rho_carry_prev.data(),
                                              store_.solid_volume0.data(), store_.solid_carry_prev.data(),
@@ -765,14 +859,15 @@ class GranularSolver {
                                              store_.drho_diss.data(),     store_.acc_diss_prev.data(),
                                              store_.acc_s_diss_prev.data(), store_.drho_diss_prev.data()};
     const bool write_state = kTwoPhase && state_in_update_;
-    const StageDt sdt = record_.stage_dt(1.0, dt_on_device_, dt_);
+    const StageDt sdt = record_.stage_dt(1.0, dt_on_device_, dt_, slot);
     {
       profile::Scope prof("stage:integrate");
       const EndOfStep eos{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()};
-      auto run = [&](const auto& update) {
+      auto run = [&](auto update) {
+        update.dt_prev_on_device = dt_prev_on_device;
         if (reduced) {  // the end-of-step reduction in the update's kernel: it reads only the particle updated
           update_and_reduce_into("granular_verlet", n_, update, eos, Maxima<4>::filled(0), MaxOf<4>(),
-                                 record_.end());
+                                 record_.end(slot));
         } else {
           parallel_for("granular_verlet", n_, update);
         }
@@ -798,7 +893,6 @@ class GranularSolver {
       store_.advance_lagged_strain();
       strain_lag_ready_ = true;
     }
-    end_of_step(reduced);
   }
   /// An implicit viscosity solve runs after the corrector: it needs the dt on the host, and it changes the state
   /// that the end-of-step reduction checks.
@@ -807,9 +901,9 @@ class GranularSolver {
   }
   /// A stage over `fraction` of the step's dt (0.5: the predictor, 1: the corrector). `end_reduction`: the
   /// end-of-step reduction runs in the same kernel (update_and_reduce_into) into the step record.
-  void stage(double fraction, int which, bool end_reduction = false) {
+  void stage(double fraction, int which, bool end_reduction, int slot) {
     profile::Scope prof("stage:integrate");
-    const StageDt dt = record_.stage_dt(fraction, dt_on_device_, dt_);
+    const StageDt dt = record_.stage_dt(fraction, dt_on_device_, dt_, slot);
     const kernels::GranularStage<D, kTwoPhase> update{store_.view(), view(), store_.pos0.data(), store_.vel0.data(),
                                                       store_.vel_s0.data(), store_.rho0.data(),
                                                       store_.solid_volume0.data(), grid_, m_, dt, which,
@@ -818,7 +912,7 @@ class GranularSolver {
     if (end_reduction) {
       update_and_reduce_into(name, n_, update, EndOfStep{store_.view(), view(), domain_, m_.phi_max,
                                                          nb_.reference_data()},
-                             Maxima<4>::filled(0), MaxOf<4>(), record_.end());
+                             Maxima<4>::filled(0), MaxOf<4>(), record_.end(slot));
     } else {
       parallel_for(name, n_, update);
     }
@@ -826,7 +920,7 @@ class GranularSolver {
   /// The dt of this step: on the host (fixed dt between check steps, Numerics::dt_on_device off, or an implicit
   /// viscosity, whose solves need it on the host before the end of the step), or left on the device in the step
   /// record (the stages read it there; end_of_step() reads it back).
-  void choose_dt() {
+  void choose_dt(int slot, const StepRecord<4>* previous) {
     dt_on_device_ = false;
     end_in_dt_ = false;
     if (num_.skip_dt_reduction(steps_, dt_adaptive_)) {  // fixed dt: the adaptive limit only every k steps
@@ -840,8 +934,9 @@ class GranularSolver {
                           leapfrog() && kTwoPhase ? store_.acc_s_diss.data() : nullptr};
     if (num_.dt_on_device && !implicit_solve_after_corrector()) {
       // The choice runs in the reduction's last block (its epilogue): no launch of its own.
-      ChooseStepOnDevice<4> choose{record_.data(), num_.dt_rule(), double(m_.h),
+      ChooseStepOnDevice<4> choose{record_.data(slot), num_.dt_rule(), double(m_.h),
                                    kTwoPhase ? double(m_.eos.c0) : 0.0, 0.0};
+      choose.previous = previous;
       dt_on_device_ = true;
       end_in_dt_ = num_.end_check_in_dt_reduction();
       if (end_in_dt_) {  // and the end-of-step check of the state this step starts from, holding it if that fails
@@ -850,10 +945,10 @@ class GranularSolver {
         transform_reduce_index_into(n_,
                                     DtAndEndMaxima{maxima, EndOfStep{store_.view(), view(), domain_, m_.phi_max,
                                                                      nb_.reference_data()}},
-                                    Maxima<8>::filled(0), MaxOf<8>(), record_.dt_and_end_maxima(), choose);
+                                    Maxima<8>::filled(0), MaxOf<8>(), record_.dt_and_end_maxima(slot), choose);
         return;
       }
-      transform_reduce_index_into(n_, maxima, Maxima<4>::filled(0), MaxOf<4>(), record_.dt_maxima(), choose);
+      transform_reduce_index_into(n_, maxima, Maxima<4>::filled(0), MaxOf<4>(), record_.dt_maxima(slot), choose);
       return;
     }
     const auto m = transform_reduce_index(n_, maxima, Maxima<4>::filled(0), MaxOf<4>());
@@ -873,21 +968,18 @@ class GranularSolver {
                                   Maxima<4>::filled(0), MaxOf<4>());
   }
   /// The watchdog and the neighbour skin check, in one reduction; with the dt chosen on the device, its read-back
-  /// comes in the same copy (the step's one host round trip). `reduced`: the corrector already wrote that reduction
-  /// into the step record. Advances the time and the step count.
-  void end_of_step(bool reduced = false) {
+  /// comes in the same copy (the step's one host round trip: record `slot`, posted at the step's launch).
+  /// Advances the time and the step count.
+  void end_of_step(int slot, const Launched& l) {
     profile::Scope prof("stage:watchdog");
     Maxima<4> m;
-    double acc2 = 0;  // with end_in_dt_: the largest |a|^2 of the state the step started from
+    double acc2 = 0;  // with end_in_dt: the largest |a|^2 of the state the step started from
     const double dt_before = dt_;
-    if (dt_on_device_) {
-      if (!reduced && !end_in_dt_)
-        transform_reduce_index_into(n_, EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
-                                    Maxima<4>::filled(0), MaxOf<4>(), record_.end());
-      const StepRecord<4> r = record_.read();
-      if (end_in_dt_) {  // r.end checks the state the step started from: before the clock moves, as its own step did
+    if (l.dt_on_device) {
+      const StepRecord<4> r = record_.collect(slot);
+      if (l.end_in_dt) {  // r.end checks the state the step started from: before the clock moves, as its own step did
         watch(r.end);
-        if (r.collapsed == 2)
+        if (r.collapsed >= 2)
           throw std::logic_error("the device held a step on an end-of-step check that the host's watchdog passed");
       }
       const TimeStepChoice ch = recorded_time_step(num_, r, steps_, time_);
@@ -901,10 +993,14 @@ class GranularSolver {
     }
     time_ += dt_;
     ++steps_;
-    end_deferred_ = end_in_dt_;
-    if (end_in_dt_) {  // the decision for the step after next, from the state before this one (update_lagged)
+    end_deferred_ = l.end_in_dt;
+    if (l.end_in_dt) {  // the decision for a later step, from the state before this one (update_lagged)
       const double span = leapfrog() && dt_before > 0 ? dt_ + dt_before : dt_;
-      nb_.update_lagged(m.v[1], std::max(m.v[2], m.v[3]), acc2, dt_, span);
+      const double speed2 = std::max(m.v[2], m.v[3]);
+      if (ahead_)
+        nb_.decide_ahead(m.v[1], speed2, acc2, dt_, span, dt_bound_, pending_ > 0);
+      else
+        nb_.update_lagged(m.v[1], speed2, acc2, dt_, span);
       return;
     }
     watch(m);
@@ -999,7 +1095,12 @@ class GranularSolver {
   double time_ = 0, dt_ = 0, dt_adaptive_ = 0;
   std::uint64_t steps_ = 0;
   DtLimit limit_ = DtLimit::acoustic;
-  StepRecordBuffer<4> record_;  // the step's dt and end-of-step reduction, on the device (Numerics::dt_on_device)
+  StepRecordBuffer<4> record_;  // the steps' dt and end-of-step reductions, on the device (Numerics::dt_on_device)
+  Launched launched_[StepRecordBuffer<4>::kSlots];  // what finish_step() needs of the steps in record_'s slots
+  int pending_ = 0;             // steps launched and not yet finished (0 outside advance(); at most 2 inside)
+  std::uint64_t launched_ahead_ = 0;  // steps launched with the one before still pending (steps_launched_ahead)
+  bool ahead_ = false;          // advance() may launch a step before the one before it is read back (launch_ahead)
+  double dt_bound_ = 0;         // ... as long as dt <= this (the acoustic limit cfl h / c0, or the fixed dt)
   bool dt_on_device_ = false;   // this step's dt is in record_, not yet in dt_
   bool end_in_dt_ = false;      // ... and the last state's end-of-step check is in the same reduction (end_check_in_dt)
   bool end_deferred_ = false;   // the current state's end-of-step check is left to the next step (check_deferred)

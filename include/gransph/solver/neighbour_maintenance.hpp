@@ -43,12 +43,17 @@ class NeighbourMaintenance {
     // the cell size (what the cells guarantee to hold), and a little round-off to spare
     cutoff_ = real(2) * h * real(1.0 + skin) * real(1.00001);
     due_ = true;
+    next_known_ = true;
+    due_after_ = -1;
   }
 
   /// True when the next step must rebuild first.
   bool due() const { return due_ || every_step_; }
   /// Makes the next step rebuild (after particles were moved from outside the step, e.g. a gate lifted out).
-  void force() { due_ = true; }
+  void force() {
+    due_ = true;
+    next_known_ = true;
+  }
 
   /// Sorts the particles of `store` by the cells of their current positions and records those positions.
   template <class Store>
@@ -69,6 +74,8 @@ class NeighbourMaintenance {
   template <class Store>
   void restore(Store& store, const std::vector<Vec<D, real>>& reference, int due = -1) {
     const index_t n = store.size();
+    next_known_ = true;
+    due_after_ = -1;
     if (reference.size() != static_cast<std::size_t>(n)) {
       due_ = true;
       return;
@@ -104,6 +111,49 @@ class NeighbourMaintenance {
     const double reach = std::sqrt(max_disp2) + (2.0 + margin_steps_) * speed * dt;
     if (!(reach <= threshold_)) due_ = true;  // NaN rebuilds too
   }
+  /// Numerics::launch_ahead: step n + 1 may be launched before step n's record is read, so the decision for step
+  /// n + 2 comes from the record of step n (the end-of-step check of state n - 1, the speeds and accelerations there,
+  /// step n's dt and leapfrog span). Its reach bounds the motion of steps n and n + 1 as update_lagged() bounds one
+  /// step's, each of dt at most dt_bound (the acoustic limit), with the speed bound widened by two more steps of
+  /// acceleration; where step n + 1 rebuilds, only step n + 1's motion counts (the reference is then state n).
+  /// `next_launched`: step n + 1 was launched already (this decides the next step to launch); else this decides the
+  /// step after the next one (due_after()), and the next one too if it is not decided yet (as update_lagged()).
+  void decide_ahead(double max_disp2, double max_speed2, double max_acc2, double dt, double span, double dt_bound,
+                    bool next_launched) {
+    if (every_step_) return;
+    const double speed = std::sqrt(max_speed2) + std::sqrt(max_acc2) * (span + 2.0 * dt_bound);
+    auto two_steps = [&](bool rebuilt_between) {
+      const double before = rebuilt_between ? 0.0 : std::sqrt(max_disp2) + 2.0 * speed * dt;
+      return !(before + (2.0 + margin_steps_) * speed * dt_bound <= threshold_);  // NaN rebuilds too
+    };
+    if (next_launched) {
+      due_ = two_steps(last_rebuilt_);
+      next_known_ = true;
+      return;
+    }
+    if (!next_known_) {
+      due_ = false;
+      update_lagged(max_disp2, max_speed2, max_acc2, dt, span);
+      next_known_ = true;
+    }
+    due_after_ = two_steps(due_) ? 1 : 0;
+  }
+  /// Numerics::launch_ahead: a step was launched (`rebuilt`: it rebuilt first); the decision for the step after it
+  /// becomes the next one (still to be made if due_after() was -1).
+  void launched(bool rebuilt) {
+    last_rebuilt_ = rebuilt;
+    if (every_step_) return;
+    due_ = due_after_ == 1;
+    next_known_ = due_after_ >= 0;
+    due_after_ = -1;
+  }
+  /// Whether the next step's decision is made (Numerics::launch_ahead: else it waits for the last step's record).
+  bool next_decided() const { return every_step_ || next_known_; }
+  /// Numerics::launch_ahead: the decision for the step after the next one (1 rebuild, 0 not, -1 not made yet);
+  /// saved in checkpoints with due() so that a resumed run decides as the uninterrupted one.
+  int due_after() const { return every_step_ ? 1 : due_after_; }
+  /// Restores due_after() from a checkpoint (-1: none kept).
+  void set_due_after(int d) { due_after_ = d < 0 ? -1 : (d > 0 ? 1 : 0); }
   /// The rebuild threshold h skin [m] (what update() compares the reach with).
   double threshold() const { return threshold_; }
 
@@ -149,6 +199,9 @@ class NeighbourMaintenance {
   bool use_list_ = false;
   real cutoff_ = 0;
   bool due_ = true;
+  bool next_known_ = true;    // launch-ahead: due_ is decided (else the next record decides it)
+  int due_after_ = -1;        // launch-ahead: the decision for the step after the next one (-1: not yet)
+  bool last_rebuilt_ = false; // launch-ahead: whether the last step launched rebuilt first
 };
 
 /// Squared displacement of particle i from its reference position (minimum image on periodic axes); a device

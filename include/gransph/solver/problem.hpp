@@ -3,7 +3,9 @@
 #pragma once
 
 #include <filesystem>
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "gransph/params/param_set.hpp"
@@ -25,6 +27,19 @@ struct ProbePoint {
 ///   template <int D> std::vector<ProbePoint<D>> probes(const ParamSet&) const;
 ///   template <int D, class S> void report(S& solver, const ParamSet&, std::ostream&) const;  // end-of-run summary
 /// and the constants `static constexpr bool supports_2d, supports_3d`.
+class Problem;
+
+/// True when problem P hides Problem::on_step (or next_event) with its own, for solver S in D dimensions.
+template <class P, int D, class S>
+constexpr bool has_own_on_step() {
+  return !std::is_same_v<decltype(&P::template on_step<D, S>),
+                         void (Problem::*)(S&, const ParamSet&, const std::filesystem::path&) const>;
+}
+template <class P, int D, class S>
+constexpr bool has_own_next_event() {
+  return !std::is_same_v<decltype(&P::template next_event<D, S>), double (Problem::*)(const S&, const ParamSet&) const>;
+}
+
 class Problem {
  public:
   virtual ~Problem() = default;
@@ -42,6 +57,14 @@ class Problem {
   /// to move a gate or record its own measurements); `out` is the output folder. Default: nothing.
   template <int D, class S>
   void on_step(S&, const ParamSet&, const std::filesystem::path&) const {}
+  /// The earliest time at which on_step acts on the solver or reads its state (a gate event, a measurement time):
+  /// the driver advances the solver up to it without calling on_step in between (GranularSolver::advance, which may
+  /// launch steps ahead), then calls on_step. A problem that hides on_step must hide this too (run_problem checks
+  /// it at compile time); -infinity: after every step. Default (no on_step of its own): never.
+  template <int D, class S>
+  double next_event(const S&, const ParamSet&) const {
+    return std::numeric_limits<double>::infinity();
+  }
   /// Called when the run ends (also on a signal), to flush the problem's own series. Default: nothing.
   template <int D, class S>
   void on_finish(S&, const ParamSet&, const std::filesystem::path&) const {}

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -43,6 +44,16 @@ std::uint64_t implicit_iterations_of(const S&, long) {
   return 0;
 }
 
+/// Steps a granular solver launched before the record of the step before was read back (0 for other solvers).
+template <class S>
+auto steps_launched_ahead_of(const S& s, int) -> decltype(s.steps_launched_ahead(), std::uint64_t()) {
+  return s.steps_launched_ahead();
+}
+template <class S>
+std::uint64_t steps_launched_ahead_of(const S&, long) {
+  return 0;
+}
+
 /// Formats seconds as h:mm:ss.
 inline std::string hms(double s) {
   if (!(s >= 0) || s > 1e8) return "--:--:--";
@@ -65,10 +76,12 @@ inline double next_multiple(double t, double interval) {
 }
 
 /// A checkpoint's neighbour rebuild decision: 0 or 1, or -1 where it has none (an older checkpoint).
-inline int rebuild_due_from_checkpoint(const io::Checkpoint& ck) {
-  if (!ck.has_field("solver_neighbour_rebuild_due")) return -1;
-  const auto v = ck.field("solver_neighbour_rebuild_due").to_vector<double>();
-  return v.empty() ? -1 : (v[0] != 0 ? 1 : 0);
+/// `field`: solver_neighbour_rebuild_due, or solver_neighbour_rebuild_due_after (launch-ahead's decision for the
+/// step after the next one, also -1 where none was made).
+inline int rebuild_due_from_checkpoint(const io::Checkpoint& ck, const char* field = "solver_neighbour_rebuild_due") {
+  if (!ck.has_field(field)) return -1;
+  const auto v = ck.field(field).to_vector<double>();
+  return v.empty() || v[0] < 0 ? -1 : (v[0] != 0 ? 1 : 0);
 }
 
 /// The checkpoint that --resume continues from: the one given, else the output folder's.
@@ -103,7 +116,8 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
     // The neighbour lists of the checkpoint, so that the resumed run is bit-identical (absent: rebuilt).
     if (ck->has_field("neighbour_reference_position"))
       s.restore_neighbour_reference(vectors_from_checkpoint<D>(*ck, "neighbour_reference_position"),
-                                    rebuild_due_from_checkpoint(*ck));
+                                    rebuild_due_from_checkpoint(*ck),
+                                    rebuild_due_from_checkpoint(*ck, "solver_neighbour_rebuild_due_after"));
   }
   io::ensure_writable_directory(out);
 
@@ -191,9 +205,11 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
                                        static_cast<int>(pcols.size()), "-"));
     const auto ref = s.neighbour_reference();
     const double due = s.neighbour_rebuild_due() ? 1.0 : 0.0;
+    const double due_after = s.neighbour_rebuild_due_after();
     if (ref.size() == s.size()) {
       f.views.push_back(io::make_field("neighbour_reference_position", &ref[0][0], ref.size(), D, "m"));
       f.views.push_back(io::make_field("solver_neighbour_rebuild_due", &due, 1, 1, "-"));
+      f.views.push_back(io::make_field("solver_neighbour_rebuild_due_after", &due_after, 1, 1, "-"));
     }
     io::CheckpointHeader h{kCheckpointFormatVersion, problem.name(), build_info::version, real_type_name(), D,
                            s.time(), s.steps(), s.dt(), static_cast<std::uint64_t>(s.size()), params.to_json()};
@@ -235,9 +251,24 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
   std::uint64_t progress_step = step0, progress_cg = implicit_iterations_of(s, 0);
   const double t0 = s.time();
   bool interrupted = false;
+  static_assert(!has_own_on_step<P, D, Solver>() || has_own_next_event<P, D, Solver>(),
+                "a problem with its own on_step must declare next_event<D>(solver, params): the earliest time at which "
+                "on_step acts or measures (the run loop advances the solver up to it without calling on_step)");
+  // The steps up to the next output, problem event or end run in one advance (GranularSolver::advance may then
+  // launch each step before the last one's record is read back); the loop body runs where the old loop, which
+  // stepped one at a time, would have found something to do. An output is due when the clock is within eps of its
+  // time (below), so the horizon stops twice that short of it.
+  auto short_of = [](double t) { return t - 2e-9 * std::max(1.0, std::abs(t)); };
+  // Ask after every step: a signal, or a progress line due, ends the advance.
+  auto keep_going = [&] {
+    return !stop_requested() && std::chrono::duration<double>(clock::now() - last_progress).count() < progress_dt;
+  };
   try {
     while (s.time() < t_end && (max_steps == 0 || s.steps() - step0 < max_steps)) {
-      s.step();
+      const double horizon = std::min({short_of(next_probe), short_of(next_frame), short_of(next_checkpoint), t_end,
+                                       problem.template next_event<D>(s, params)});
+      const std::uint64_t left = max_steps == 0 ? ~std::uint64_t(0) : max_steps - (s.steps() - step0);
+      advance_solver(s, 0, horizon, left, keep_going);
       const double eps = 1e-9 * std::max(1.0, s.time());
       // A state an output reads is checked first (the step may have left its check to the next one).
       if (s.time() >= std::min({next_probe, next_frame, next_checkpoint}) - eps) check_deferred_state(s, 0);
@@ -305,6 +336,8 @@ int run_dimension(const P& problem, ParamSet& params, const RunOptions& opt) {
   std::printf("done: t = %.6g s, %llu steps in %.2f s wall (%.3f ms/step, %.3e particle-steps/s), %llu neighbour builds",
               s.time(), static_cast<unsigned long long>(s.steps()), wall, steps > 0 ? 1e3 * wall / steps : 0.0,
               steps > 0 ? steps * s.size() / wall : 0.0, static_cast<unsigned long long>(s.neighbour_builds()));
+  if (const std::uint64_t ahead = steps_launched_ahead_of(s, 0); ahead > 0)
+    std::printf(", %llu steps launched ahead", static_cast<unsigned long long>(ahead));
   if (const std::uint64_t cg = implicit_iterations_of(s, 0); cg > 0 && steps > 0)
     std::printf(", %.1f CG iterations per step", double(cg) / steps);  // total since the start (or the resume)
   std::printf("\n");

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -109,7 +110,9 @@ struct StepRecord {
   double dt, dt_adaptive;
   double vmax, amax, numax, c_solid;  ///< what the choice saw, for the messages
   int limit;                          ///< DtLimit
-  int collapsed;                      ///< 1: the dt collapsed, 2: held (end_of_step_failed); the stages did nothing
+  /// 1: the dt collapsed, 2: held (end_of_step_failed), 3: held because the step before was (a step launched
+  /// before that one's record was read, GranularSolver::advance); the stages did nothing
+  int collapsed;
 
   TimeStepChoice choice() const { return TimeStepChoice{dt, dt_adaptive, static_cast<DtLimit>(limit)}; }
   /// What the choice saw (time_step_context): the fluid's two maxima, or the granular four.
@@ -137,6 +140,9 @@ struct ChooseStepOnDevice {
   double h, c0, nu;
   bool hold_on_failed_end = false;
   double speed_bound2 = 0;  ///< with hold_on_failed_end: end_of_step_failed()'s bound (0: none)
+  /// The record of the step before (a step launched before that one was read back), or null: a step after one that
+  /// collapsed or was held is held too, so the state stays the one the host reports.
+  const StepRecord<K>* previous = nullptr;
   GRANSPH_HD void operator()(index_t) const {
     const Maxima<K>& m = rec->dt_maxima;
     const double vmax = sqrt(m.v[0]);
@@ -153,6 +159,7 @@ struct ChooseStepOnDevice {
     rec->limit = static_cast<int>(ch.limit);
     rec->collapsed = time_step_collapsed(rule, ch) ? 1 : 0;
     if (hold_on_failed_end && end_of_step_failed(rec->end, speed_bound2)) rec->collapsed = 2;
+    if (previous && previous->collapsed) rec->collapsed = 3;
     rec->vmax = vmax;
     rec->amax = amax;
     rec->numax = numax;
@@ -171,42 +178,92 @@ struct StageDt {
   GRANSPH_HD real value() const { return device_dt ? real(fraction * *device_dt) : host; }
 };
 
-/// The step record in device memory (one per solver) and the device addresses of its fields, for the reductions
-/// and kernels that fill and read it without a host round trip.
+/// The step records in device memory (two per solver: a step may be launched while the record of the one before is
+/// still to be read, GranularSolver::advance) and the device addresses of their fields, for the reductions and kernels
+/// that fill and read them without a host round trip. Slot s % 2 serves step s. A record is read back either at once
+/// (read) or by an asynchronous copy queued behind the step (post) that the host waits for later (collect), so the
+/// work queued after it runs meanwhile.
 template <int K>
 class StepRecordBuffer {
  public:
-  StepRecordBuffer() : buf_(1) {}
-  Maxima<K>* dt_maxima() { return field<Maxima<K>>(offsetof(StepRecord<K>, dt_maxima)); }
-  Maxima<4>* end() { return field<Maxima<4>>(offsetof(StepRecord<K>, end)); }
+  static constexpr int kSlots = 2;
+  StepRecordBuffer() : buf_(kSlots) {
+#if defined(GRANSPH_BACKEND_CUDA)
+    GRANSPH_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&host_), kSlots * sizeof(StepRecord<K>)));
+    for (auto& e : posted_) GRANSPH_CUDA_CHECK(cudaEventCreateWithFlags(&e, cudaEventDisableTiming));
+#else
+    host_ = new StepRecord<K>[kSlots];
+#endif
+    clear();
+  }
+  StepRecordBuffer(const StepRecordBuffer&) = delete;
+  StepRecordBuffer& operator=(const StepRecordBuffer&) = delete;
+  ~StepRecordBuffer() {
+#if defined(GRANSPH_BACKEND_CUDA)
+    for (auto& e : posted_) cudaEventDestroy(e);
+    cudaFreeHost(host_);
+#else
+    delete[] host_;
+#endif
+  }
+  /// Zeroes both records (no step collapsed, no dt): at the start and when the clock is set from a checkpoint.
+  void clear() {
+    StepRecord<K> z[kSlots];
+    std::memset(static_cast<void*>(z), 0, sizeof z);
+    buf_.copy_in(z, kSlots);
+  }
+  Maxima<K>* dt_maxima(int slot = 0) { return field<Maxima<K>>(slot, offsetof(StepRecord<K>, dt_maxima)); }
+  Maxima<4>* end(int slot = 0) { return field<Maxima<4>>(slot, offsetof(StepRecord<K>, end)); }
   /// dt_maxima and end as one Maxima<K + 4> (they are adjacent), for a reduction that fills both in one pass.
-  Maxima<K + 4>* dt_and_end_maxima() {
+  Maxima<K + 4>* dt_and_end_maxima(int slot = 0) {
     static_assert(offsetof(StepRecord<K>, end) == offsetof(StepRecord<K>, dt_maxima) + sizeof(Maxima<K>) &&
                       sizeof(Maxima<K>) + sizeof(Maxima<4>) == sizeof(Maxima<K + 4>),
                   "dt_maxima and end must be adjacent doubles");
-    return field<Maxima<K + 4>>(offsetof(StepRecord<K>, dt_maxima));
+    return field<Maxima<K + 4>>(slot, offsetof(StepRecord<K>, dt_maxima));
   }
-  const double* dt() { return field<double>(offsetof(StepRecord<K>, dt)); }
-  const int* collapsed() { return field<int>(offsetof(StepRecord<K>, collapsed)); }
-  StepRecord<K>* data() { return buf_.data(); }
-  /// A stage's dt, `fraction` of the step's: read from the record when the device chose it (`from_record`), else
+  const double* dt(int slot = 0) { return field<double>(slot, offsetof(StepRecord<K>, dt)); }
+  const int* collapsed(int slot = 0) { return field<int>(slot, offsetof(StepRecord<K>, collapsed)); }
+  StepRecord<K>* data(int slot = 0) { return buf_.data() + slot; }
+  /// A stage's dt, `fraction` of the step's: read from record `slot` when the device chose it (`from_record`), else
   /// `fraction` of the host's `host_dt`.
-  StageDt stage_dt(double fraction, bool from_record, double host_dt) {
-    return from_record ? StageDt{real(0), dt(), collapsed(), fraction} : StageDt{real(fraction * host_dt)};
+  StageDt stage_dt(double fraction, bool from_record, double host_dt, int slot = 0) {
+    return from_record ? StageDt{real(0), dt(slot), collapsed(slot), fraction} : StageDt{real(fraction * host_dt)};
   }
-  /// The whole record on the host (on the GPU it waits for the work queued before it: the step's one round trip).
-  StepRecord<K> read() const {
+  /// The whole record on the host (on the GPU it waits for all the work queued before it).
+  StepRecord<K> read(int slot = 0) const {
     StepRecord<K> r;
-    buf_.copy_out(&r, 0, 1);
+    buf_.copy_out(&r, static_cast<std::size_t>(slot), 1);
     return r;
+  }
+  /// Queues the copy of record `slot` to the host behind the work queued so far (on the CPU: copies it now).
+  void post(int slot) {
+#if defined(GRANSPH_BACKEND_CUDA)
+    GRANSPH_CUDA_CHECK(cudaMemcpyAsync(host_ + slot, buf_.data() + slot, sizeof(StepRecord<K>),
+                                       cudaMemcpyDeviceToHost, 0));
+    GRANSPH_CUDA_CHECK(cudaEventRecord(posted_[slot], 0));
+#else
+    host_[slot] = *data(slot);
+#endif
+  }
+  /// The record that post(slot) copied, once that copy (and the work before it) is done; work queued after the
+  /// post goes on meanwhile.
+  StepRecord<K> collect(int slot) const {
+#if defined(GRANSPH_BACKEND_CUDA)
+    GRANSPH_CUDA_CHECK(cudaEventSynchronize(posted_[slot]));
+#endif
+    return host_[slot];
   }
 
  private:
   template <class T>
-  T* field(std::size_t offset) {
-    return reinterpret_cast<T*>(reinterpret_cast<char*>(buf_.data()) + offset);
+  T* field(int slot, std::size_t offset) {
+    return reinterpret_cast<T*>(reinterpret_cast<char*>(buf_.data() + slot) + offset);
   }
   DeviceBuffer<StepRecord<K>> buf_;
+  StepRecord<K>* host_ = nullptr;  // pinned on the GPU, so that post() is asynchronous
+#if defined(GRANSPH_BACKEND_CUDA)
+  cudaEvent_t posted_[kSlots]{};
+#endif
 };
 
 }  // namespace gransph
