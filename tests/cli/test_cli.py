@@ -608,17 +608,20 @@ class CliCase(unittest.TestCase):
         gate, collapse.csv's samples, the profiles), launching each step before the one before is read back. With
         the lists rebuilt at every step (so that the decisions launch-ahead changes play no part) and an adaptive dt,
         the frames, collapse.csv, the profiles and the last state are those of the run that steps one at a time:
-        nothing is written a step late, and no step is launched past an output."""
+        nothing is written a step late, and no step is launched past an output. The reference steps one at a time
+        (a progress line due after every step ends each advance), and the gate is lifted out at 2 ms (one of the
+        problem's own events)."""
         if h5py is None:
             raise unittest.SkipTest("h5py")
         common = ["--scene.dp", "0.008", "--scene.flume_length", "0.3", "--sph.rebuild", "always",
                   "--time.integrator", "verlet", "--output.frame_interval", "0.004", "--output.probe_interval",
                   "0.0013", "--output.checkpoint_interval", "0", "--measure.profile_times", "0,0.0051,0.0117",
-                  "--time.end", "0.012"]
+                  "--time.end", "0.012", "--gate.open_time", "0.002"]
         a, b = self.cwd / "la_on", self.cwd / "la_off"
         ra = self.run_bin("column_collapse", *common, "--gpu.launch_ahead", "true", "-o", a)
         self.check_rc(ra, 0)
-        self.check_rc(self.run_bin("column_collapse", *common, "--gpu.launch_ahead", "false", "-o", b), 0)
+        self.check_rc(self.run_bin("column_collapse", *common, "--gpu.launch_ahead", "false",
+                                   "--output.progress_interval", "0", "-o", b), 0)
         ahead = re.search(r"(\d+) steps launched ahead", ra.out)
         self.check(ahead is not None and int(ahead.group(1)) > 20,
                    f"the run with launch-ahead launched no (or few) steps ahead: {ra.out}")
@@ -634,7 +637,7 @@ class CliCase(unittest.TestCase):
                    f"{[f.name for f in fb]}")
         for x, y in zip(fa, fb):
             with h5py.File(x, "r") as ha, h5py.File(y, "r") as hb:
-                self.check(dict(ha.attrs) .keys() == dict(hb.attrs).keys(), f"{x.name}: other attributes")
+                self.check(dict(ha.attrs).keys() == dict(hb.attrs).keys(), f"{x.name}: other attributes")
                 for key in ("time", "step"):
                     if key in ha.attrs:
                         self.check(np.array_equal(ha.attrs[key], hb.attrs[key]), f"{x.name}: other {key}")

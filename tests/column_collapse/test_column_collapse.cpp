@@ -816,10 +816,92 @@ TEST(ColumnCollapse, LaunchAheadStopsAtTheHorizon) {
   int asked = 0;
   const std::uint64_t made = a.advance(std::numeric_limits<double>::infinity(), 1000, [&] { return ++asked < 5; });
   EXPECT_EQ(made, a.steps() - 200);
-  EXPECT_TRUE(made == 5 || made == 6) << made;
+  EXPECT_EQ(made, 6u) << "the step launched ahead when keep_going() said stop is finished too";
   EXPECT_EQ(a.advance(std::numeric_limits<double>::infinity(), 220 - a.steps()), 220 - 200 - made);
   EXPECT_EQ(a.steps(), 220u);
   expect_same_state(a, ref, "advanced to horizons");
+}
+
+// Launch-ahead and a gate that starts to rise (set_wall_velocity, as the problem's on_step does it between steps):
+// the decision for the step after the next one was made from a record in which the gate stood still, and the gate
+// moves by u dt in the next step, so it is made again from that step's record. With a thin skin (h skin < u dt: one
+// step of the gate makes the lists stale) no step runs on lists the gate has moved more than h skin from (without
+// that, the second step after the start runs on them with the gate 2.0 h skin away).
+TEST(ColumnCollapse, LaunchAheadKeepsTheListsValidWhenAGateStarts) {
+  auto c = loose_6mm();
+  c.gate_open_time = 10;  // a gate in the scene
+  auto built = build_column_collapse(c);
+  ASSERT_GT(built.gate_last, built.gate_first);
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  n.cell_skin = 0.005;
+  Solver a(built.scene.particles, built.scene.domain, built.scene.model, n);
+  Solver b(built.scene.particles, built.scene.domain, built.scene.model, n);
+  ASSERT_TRUE(a.ahead());
+  a.advance(std::numeric_limits<double>::infinity(), 50);
+  ASSERT_GT(1.0 * a.dt(), a.neighbour_threshold()) << "the gate moves less than h skin per step: the test shows nothing";
+  a.set_wall_velocity(built.gate_first, built.gate_last, Vec<2, real>{{0, real(1)}});
+  double worst = 0;
+  for (int k = 0; k < 70; ++k) {  // one step at a time, to look at every state
+    a.step();
+    if (a.neighbour_rebuild_due()) continue;
+    const double d = largest_displacement(a) / a.neighbour_threshold();
+    worst = std::max(worst, d);
+    EXPECT_LE(d, 1.0) << "step " << a.steps();
+  }
+  for (int k = 0; k < 120; ++k) {
+    if (k == 50) b.set_wall_velocity(built.gate_first, built.gate_last, Vec<2, real>{{0, real(1)}});
+    b.step();
+  }
+  std::printf("largest displacement %.2f of the threshold on unchanged lists with the gate rising at 1 m/s\n", worst);
+  expect_same_state(a, b, "advance() and step() with a rising gate");
+}
+
+// A dt collapse while a step is launched ahead: dt_min between the dt of the first steps and a later one's. advance()
+// stops at the same step with the same message and the same state as step() does (the step launched after the
+// collapsed one is held).
+TEST(ColumnCollapse, LaunchAheadReportsADtCollapseAsStepDoes) {
+  auto built = build_column_collapse(loose_6mm());
+  Numerics n;
+  n.integrator = TimeIntegrator::verlet;
+  std::vector<double> dts;
+  {
+    Solver r(built.scene.particles, built.scene.domain, built.scene.model, n);
+    for (int k = 0; k < 60; ++k) {
+      r.step();
+      dts.push_back(r.dt_adaptive());
+    }
+  }
+  // the first step (from 10 on) whose dt is below every dt before it
+  std::size_t at = 0;
+  for (std::size_t k = 10; k < dts.size() && at == 0; ++k)
+    if (dts[k] < *std::min_element(dts.begin(), dts.begin() + static_cast<long>(k))) at = k;
+  ASSERT_GT(at, 0u) << "the dt does not fall in 60 steps";
+  n.dt_min = 0.5 * (dts[at] + *std::min_element(dts.begin(), dts.begin() + static_cast<long>(at)));
+  std::string messages[2];
+  HostParticles<2> states[2];
+  for (int ahead : {0, 1}) {
+    Solver s(built.scene.particles, built.scene.domain, built.scene.model, n);
+    try {
+      if (ahead) {
+        s.advance(std::numeric_limits<double>::infinity(), 100);
+      } else {
+        for (int k = 0; k < 100; ++k) s.step();
+      }
+      ADD_FAILURE() << "no collapse";
+    } catch (const NumericalError& e) {
+      messages[ahead] = e.what();
+    }
+    EXPECT_EQ(s.steps(), at) << ahead;
+    EXPECT_EQ(s.steps_launched_ahead() > 0, ahead == 1);
+    states[ahead] = by_id(s.snapshot());
+  }
+  EXPECT_NE(messages[0].find("time step collapsed"), std::string::npos) << messages[0];
+  EXPECT_EQ(messages[0], messages[1]);
+  EXPECT_TRUE(same_bits(states[0].pos, states[1].pos));
+  EXPECT_TRUE(same_bits(states[0].vel, states[1].vel));
+  EXPECT_TRUE(same_bits(states[0].vel_s, states[1].vel_s));
+  EXPECT_TRUE(same_bits(states[0].solid_volume, states[1].solid_volume));
 }
 
 // The problem's own measurements (collapse.h5 at its sampling grid, the profiles at measure.profile_times) need not

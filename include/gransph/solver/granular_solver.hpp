@@ -151,9 +151,11 @@ class GranularSolver {
   /// done, or `keep_going()` (asked after every step) says stop; returns the steps made. The caller promises not to
   /// look at the state in between, so with Numerics::launch_ahead (ahead()) each step is launched before the record
   /// of the one before is read back, where the acoustic bound on dt shows that the clock will still be short of the
-  /// horizon after that one, and the GPU does not wait for the host between steps. The same bits as as many step()
-  /// calls. A failure (NumericalError) is reported at the step that made it, as by step(); a step launched after it
-  /// was held on the device and changed nothing.
+  /// horizon after that one, and the GPU does not wait for the host between steps. The same bits as that many step()
+  /// calls. A failure (NumericalError) is reported at the step that made it, as by step(): a step launched after it
+  /// was held on the device and left the state (positions, velocities, densities, solid volumes) as it was. Its
+  /// host-side bookkeeping did move on (it may have rebuilt the lists and re-sorted, swapped the lagged strain rates,
+  /// used up a rebuild decision), so a failed state written after it differs from one without launch-ahead there.
   template <class KeepGoing>
   std::uint64_t advance(double horizon, std::uint64_t max_steps, KeepGoing&& keep_going) {
     std::uint64_t done = 0;
@@ -394,6 +396,9 @@ class GranularSolver {
   void set_wall_velocity(index_t first, index_t last, const Vec<D, real>& u) {
     parallel_for("set_wall_velocity", n_, WallEdit{store_.view(), first, last, u, Vec<D, real>::zero()});
     state_current_ = false;  // the walls' records hold their velocity
+    // Launch-ahead: the decision for the step after the next one came from a record without this speed, and the
+    // walls move by u dt in the next step; it is made again from the next step's record (as without launch-ahead).
+    if (ahead_) nb_.set_due_after(-1);
   }
   /// Moves the wall particles whose id is in [first, last) by dx at once (a gate removed instantly: it is lifted
   /// out of the material, where it has no neighbours).
@@ -401,6 +406,7 @@ class GranularSolver {
     parallel_for("translate_walls", n_, WallEdit{store_.view(), first, last, Vec<D, real>::zero(), dx});
     state_current_ = false;
     nb_.force();  // the moved walls are far from their cells
+    if (ahead_) nb_.set_due_after(-1);  // and the decision after it is made from the next step's record
   }
   struct WallEdit {
     ParticleView<D> p;
