@@ -266,7 +266,8 @@ struct SetRecord {
 
 // A step launched before the record of the step before was read (GranularSolver::advance with launch-ahead) is held
 // when that step collapsed or was held (`previous`), whatever its own dt: the state then stays the one the host
-// reports the failure with. Its own limits are kept in the record; the host reads it back by post() and collect().
+// reports the failure with. Its own limits are kept in the record; the host reads it back by post() and collect(),
+// or by collect() after mark() where the choice wrote it into host memory itself (mirror).
 TEST(Conservation, DeviceStepChoiceHoldsAStepAfterAHeldOne) {
   StepRecordBuffer<4> rec;
   const DtRule rule{0.25, 0.25, 0.125, 0.0, 1e-12};
@@ -291,6 +292,17 @@ TEST(Conservation, DeviceStepChoiceHoldsAStepAfterAHeldOne) {
   }
   EXPECT_EQ(choose(1, false).collapsed, 0);  // launched after the record was read: no previous to follow
   EXPECT_EQ(rec.read(1).collapsed, 0);
+  // The record written into host memory by the choice itself (mirror), read after mark() with no copy: the same.
+  parallel_for("set_previous", 1, SetRecord{rec.data(0), 2});
+  parallel_for("set_this", 1, SetRecord{rec.data(1), 0});
+  ChooseStepOnDevice<4> m{rec.data(1), rule, 1e-3, 40.0, 0.0};
+  m.previous = rec.data(0);
+  m.mirror = rec.mirror(1);
+  parallel_for("choose_into_host_memory", 1, m);
+  rec.mark(1);
+  const StepRecord<4> mirrored = rec.collect(1), copied = rec.read(1);
+  EXPECT_EQ(mirrored.collapsed, 3);
+  EXPECT_EQ(std::memcmp(&mirrored, &copied, sizeof mirrored), 0);
   rec.clear();
   EXPECT_EQ(rec.read(0).dt, 0.0);
 }

@@ -80,6 +80,7 @@ class GranularSolver {
     if (lagged_) strain_lag_ready_ = store_.enable_lagged_strain(p, kLaggedFluidStrain);
     if (const char* e = std::getenv("GRANSPH_LAGGED_CLOSURES_IN_UPDATE"); e && *e) closures_in_update_ = *e != '0';
     if (const char* e = std::getenv("GRANSPH_WALLS_IN_ONE_PASS"); e && *e) walls_in_one_pass_ = *e != '0';
+    if (const char* e = std::getenv("GRANSPH_RECORD_COPY"); e && *e) record_in_host_memory_ = *e == '0';
     // A wall's row is read only by the wall passes (GranularWallsA/B), which skip wall neighbours: fluid-only rows
     // serve (Numerics::wall_rows_fluid_only); the strain, rates and implicit passes skip wall particles.
     nb_.configure(grid_, m_.h, num_.cell_skin, num_.rebuild_every_step, num_.neighbour_list,
@@ -832,7 +833,10 @@ class GranularSolver {
       if (!l.reduced && !end_in_dt_)
         transform_reduce_index_into(n_, EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
                                     Maxima<4>::filled(0), MaxOf<4>(), record_.end(slot));
-      record_.post(slot);
+      if (end_in_dt_ && record_in_host_memory_)
+        record_.mark(slot);  // the dt reduction's epilogue wrote it into host memory: no copy in the stream
+      else
+        record_.post(slot);
     }
     ++pending_;
   }
@@ -947,6 +951,7 @@ class GranularSolver {
       end_in_dt_ = num_.end_check_in_dt_reduction();
       if (end_in_dt_) {  // and the end-of-step check of the state this step starts from, holding it if that fails
         choose.hold_on_failed_end = true;
+        if (record_in_host_memory_) choose.mirror = record_.mirror(slot);  // the record is whole after the choice
         choose.speed_bound2 = speed_bound2();
         transform_reduce_index_into(n_,
                                     DtAndEndMaxima{maxima, EndOfStep{store_.view(), view(), domain_, m_.phi_max,
@@ -1107,6 +1112,10 @@ class GranularSolver {
   std::uint64_t launched_ahead_ = 0;  // steps launched with the one before still pending (steps_launched_ahead)
   bool ahead_ = false;          // advance() may launch a step before the one before it is read back (launch_ahead)
   double dt_bound_ = 0;         // ... as long as dt <= this (the acoustic limit cfl h / c0, or the fixed dt)
+  /// With the end-of-step check in the dt reduction, the record is written into host memory by that reduction's
+  /// epilogue instead of copied after the step (no copy between the step's kernels; GRANSPH_RECORD_COPY=1 in the
+  /// environment copies it, for A/B measurements).
+  bool record_in_host_memory_ = true;
   bool dt_on_device_ = false;   // this step's dt is in record_, not yet in dt_
   bool end_in_dt_ = false;      // ... and the last state's end-of-step check is in the same reduction (end_check_in_dt)
   bool end_deferred_ = false;   // the current state's end-of-step check is left to the next step (check_deferred)

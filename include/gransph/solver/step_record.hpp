@@ -143,6 +143,10 @@ struct ChooseStepOnDevice {
   /// The record of the step before (a step launched before that one was read back), or null: a step after one that
   /// collapsed or was held is held too, so the state stays the one the host reports.
   const StepRecord<K>* previous = nullptr;
+  /// Where the finished record is also written, in host memory the device can write (StepRecordBuffer::mirror), or
+  /// null: the host then reads it without a copy in the stream (the record is whole here when the end-of-step check
+  /// came in the same reduction).
+  StepRecord<K>* mirror = nullptr;
   GRANSPH_HD void operator()(index_t) const {
     const Maxima<K>& m = rec->dt_maxima;
     const double vmax = sqrt(m.v[0]);
@@ -164,6 +168,12 @@ struct ChooseStepOnDevice {
     rec->amax = amax;
     rec->numax = numax;
     rec->c_solid = cs;
+    if (mirror) {
+      *mirror = *rec;
+#if defined(__CUDA_ARCH__)
+      __threadfence_system();
+#endif
+    }
   }
 };
 
@@ -189,10 +199,15 @@ class StepRecordBuffer {
   static constexpr int kSlots = 2;
   StepRecordBuffer() : buf_(kSlots) {
 #if defined(GRANSPH_BACKEND_CUDA)
-    GRANSPH_CUDA_CHECK(cudaMallocHost(reinterpret_cast<void**>(&host_), kSlots * sizeof(StepRecord<K>)));
+    GRANSPH_CUDA_CHECK(
+        cudaHostAlloc(reinterpret_cast<void**>(&host_), kSlots * sizeof(StepRecord<K>), cudaHostAllocMapped));
     for (auto& e : posted_) GRANSPH_CUDA_CHECK(cudaEventCreateWithFlags(&e, cudaEventDisableTiming));
 #else
     host_ = new StepRecord<K>[kSlots];
+#endif
+    mirror_ = host_;
+#if defined(GRANSPH_BACKEND_CUDA)
+    GRANSPH_CUDA_CHECK(cudaHostGetDevicePointer(reinterpret_cast<void**>(&mirror_), host_, 0));
 #endif
     clear();
   }
@@ -245,8 +260,20 @@ class StepRecordBuffer {
     host_[slot] = *data(slot);
 #endif
   }
-  /// The record that post(slot) copied, once that copy (and the work before it) is done; work queued after the
-  /// post goes on meanwhile.
+  /// Record `slot` in host memory that kernels may write (pinned, mapped: on the GPU its device address is the
+  /// host's under unified addressing), for ChooseStepOnDevice::mirror.
+  StepRecord<K>* mirror(int slot) { return mirror_ + slot; }
+  /// Marks the point in the stream after which the kernels have written record `slot` into mirror(slot): collect()
+  /// then waits for it, with no copy in the stream (on the CPU the kernels have written it already).
+  void mark(int slot) {
+#if defined(GRANSPH_BACKEND_CUDA)
+    GRANSPH_CUDA_CHECK(cudaEventRecord(posted_[slot], 0));
+#else
+    (void)slot;
+#endif
+  }
+  /// The record that post(slot) copied (or the kernels wrote into mirror(slot) before mark(slot)), once that copy
+  /// (and the work before it) is done; work queued after it goes on meanwhile.
   StepRecord<K> collect(int slot) const {
 #if defined(GRANSPH_BACKEND_CUDA)
     GRANSPH_CUDA_CHECK(cudaEventSynchronize(posted_[slot]));
@@ -260,7 +287,8 @@ class StepRecordBuffer {
     return reinterpret_cast<T*>(reinterpret_cast<char*>(buf_.data() + slot) + offset);
   }
   DeviceBuffer<StepRecord<K>> buf_;
-  StepRecord<K>* host_ = nullptr;  // pinned on the GPU, so that post() is asynchronous
+  StepRecord<K>* host_ = nullptr;    // pinned on the GPU, so that post() is asynchronous
+  StepRecord<K>* mirror_ = nullptr;  // host_ as the device addresses it
 #if defined(GRANSPH_BACKEND_CUDA)
   cudaEvent_t posted_[kSlots]{};
 #endif
