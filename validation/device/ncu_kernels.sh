@@ -4,8 +4,8 @@
 # occupancy, the compute and memory throughputs as % of peak, and the L1/L2 hit rates. The clocks are left alone
 # (--clock-control none, METHOD.md). NCU_CACHE=none keeps the L2 between kernels; ncu's default, all, flushes it
 # before each, so a small kernel that reads what the one before it wrote looks slower than it is in the step
-# (session 29). Writes $OUT/ncu-<label>.csv (ncu's raw CSV) and appends a short table to
-# $OUT/summary.txt.
+# (session 29). NCU_EXTRA: more ncu arguments, e.g. "--section WarpStateStats" (stall reasons; session 30). Writes
+# $OUT/ncu-<label>.csv (ncu's raw CSV) and appends a short table to $OUT/summary.txt.
 #   NCU_CASES="label|case|overrides|kernel-regex|skip|count;..." B=devbin/ccN validation/device/ncu_kernels.sh
 # e.g. NCU_CASES="spheric|spheric_dam_break|scene.dp=0.0094|FluidRates|FillNeighbourList|AdamiWallState|20|6"
 # (the regex may hold '|': the last two fields are skip and count).
@@ -25,7 +25,7 @@ for spec in "${cases[@]}"; do
   # shellcheck disable=SC2086
   timeout "${NCU_TIMEOUT:-150}" "$NCU" --clock-control none --cache-control "${NCU_CACHE:-all}" --kernel-name-base demangled \
     --kernel-name "regex:$regex" --launch-skip "$skip" --launch-count "$count" \
-    --section SpeedOfLight --section LaunchStats --section Occupancy --section MemoryWorkloadAnalysis \
+    --section SpeedOfLight --section LaunchStats --section Occupancy --section MemoryWorkloadAnalysis ${NCU_EXTRA:-} \
     --csv --page details "$B/benchmarks/gransph_bench" -c "$c" $sets --steps "${NCU_STEPS:-40}" --warmup 20 \
     --repeats 1 --no-profile > "$OUT/ncu-$label.csv" 2> "$OUT/ncu-$label.err"
   echo "ncu $label ($c $o, /$regex/, skip $skip, count $count) rc $?" | tee -a "$OUT/summary.txt"
