@@ -792,7 +792,6 @@ class GranularSolver {
   bool leapfrog() const { return num_.integrator == TimeIntegrator::verlet; }
   /// What finish_step() needs to know of a launched step (one per record slot).
   struct Launched {
-    bool reduced = false;       // the end-of-step reduction ran in the update's kernel (or its own pass)
     bool dt_on_device = false;  // the dt is in the record, read back by finish_step()
     bool end_in_dt = false;     // the record's end-of-step check is of the state the step started from
   };
@@ -811,10 +810,9 @@ class GranularSolver {
       rebuilt = true;
     }
     if (ahead_) nb_.launched(rebuilt);
-    Launched& l = launched_[slot];
-    l = Launched{};
+    bool reduced = false;  // the end-of-step reduction ran in the update's kernel
     if (leapfrog()) {
-      leapfrog_launch(slot, previous, l);
+      reduced = leapfrog_launch(slot, previous);
     } else {
       evaluate();
       choose_dt(slot, previous);
@@ -822,15 +820,14 @@ class GranularSolver {
       evaluate();
       // With the dt on the device and gpu.fused_end_reduction (never with an implicit solve, which changes the
       // state after the corrector), the end-of-step reduction runs in the corrector's kernel.
-      l.reduced = num_.fused_end(dt_on_device_) && !implicit_solve_after_corrector() && !end_in_dt_;
-      stage(1.0, 1, l.reduced, slot);
+      reduced = num_.fused_end(dt_on_device_) && !implicit_solve_after_corrector() && !end_in_dt_;
+      stage(1.0, 1, reduced, slot);
       if (kTwoPhase && m_.implicit_fluid_viscosity) implicit_viscosity_solve<true>(real(dt_));
       if (kTwoPhase && m_.implicit_viscosity) implicit_viscosity_solve<false>(real(dt_), drag_beta_.allocated());
     }
-    l.dt_on_device = dt_on_device_;
-    l.end_in_dt = end_in_dt_;
+    launched_[slot] = Launched{dt_on_device_, end_in_dt_};
     if (dt_on_device_) {
-      if (!l.reduced && !end_in_dt_)
+      if (!reduced && !end_in_dt_)
         transform_reduce_index_into(n_, EndOfStep{store_.view(), view(), domain_, m_.phi_max, nb_.reference_data()},
                                     Maxima<4>::filled(0), MaxOf<4>(), record_.end(slot));
       if (end_in_dt_ && record_in_host_memory_)
@@ -851,8 +848,9 @@ class GranularSolver {
   /// kernel when the dt is on the device and gpu.fused_end_reduction); a forward Euler step at every multiple of
   /// Numerics::euler_interval_for() and where there is no level n - 1 (a fresh scene, or a checkpoint of a midpoint
   /// run). Checkpoints keep level n - 1, so a resumed run is bit-identical to the uninterrupted one. `previous`: the
-  /// record of the step before when this one is launched early (its dt is then read there).
-  void leapfrog_launch(int slot, const StepRecord<4>* previous, Launched& launched) {
+  /// record of the step before when this one is launched early (its dt is then read there). Returns whether the
+  /// end-of-step reduction ran in the update's kernel.
+  bool leapfrog_launch(int slot, const StepRecord<4>* previous) {
     const double dt_prev = dt_;  // the last step's dt (when it was read back: else in `previous`)
     evaluate();
     choose_dt(slot, previous);
@@ -860,7 +858,6 @@ class GranularSolver {
     const bool euler = num_.leapfrog_euler(steps_ + static_cast<std::uint64_t>(pending_), leapfrog_has_prev_,
                                            previous ? 1.0 : dt_prev, true);
     const bool reduced = num_.fused_end(dt_on_device_) && !end_in_dt_;  // (the leapfrog has no implicit solve)
-    launched.reduced = reduced;
     const double* dt_prev_on_device = previous ? record_.dt(1 - slot) : nullptr;
     const kernels::GranularLeapfrogView<D> l{store_.vel0.data(),          store_.vel_s0.data(),
                                              store_.rho0.data(),          store_.rho_carry_prev.data(),
@@ -903,6 +900,7 @@ class GranularSolver {
       store_.advance_lagged_strain();
       strain_lag_ready_ = true;
     }
+    return reduced;
   }
   /// An implicit viscosity solve runs after the corrector: it needs the dt on the host, and it changes the state
   /// that the end-of-step reduction checks.

@@ -27,19 +27,6 @@ struct ProbePoint {
 ///   template <int D> std::vector<ProbePoint<D>> probes(const ParamSet&) const;
 ///   template <int D, class S> void report(S& solver, const ParamSet&, std::ostream&) const;  // end-of-run summary
 /// and the constants `static constexpr bool supports_2d, supports_3d`.
-class Problem;
-
-/// True when problem P hides Problem::on_step (or next_event) with its own, for solver S in D dimensions.
-template <class P, int D, class S>
-constexpr bool has_own_on_step() {
-  return !std::is_same_v<decltype(&P::template on_step<D, S>),
-                         void (Problem::*)(S&, const ParamSet&, const std::filesystem::path&) const>;
-}
-template <class P, int D, class S>
-constexpr bool has_own_next_event() {
-  return !std::is_same_v<decltype(&P::template next_event<D, S>), double (Problem::*)(const S&, const ParamSet&) const>;
-}
-
 class Problem {
  public:
   virtual ~Problem() = default;
@@ -69,6 +56,17 @@ class Problem {
   template <int D, class S>
   void on_finish(S&, const ParamSet&, const std::filesystem::path&) const {}
 };
+
+/// True when problem P hides Problem::on_step (or next_event) with its own, for solver S in D dimensions.
+template <class P, int D, class S>
+constexpr bool has_own_on_step() {
+  return !std::is_same_v<decltype(&P::template on_step<D, S>),
+                         void (Problem::*)(S&, const ParamSet&, const std::filesystem::path&) const>;
+}
+template <class P, int D, class S>
+constexpr bool has_own_next_event() {
+  return !std::is_same_v<decltype(&P::template next_event<D, S>), double (Problem::*)(const S&, const ParamSet&) const>;
+}
 
 /// Declares the engine's numerical and output parameters (shared by all problems). `default_wall_no_tension`:
 /// the default of wall.no_tension (true for scenes with a free surface, false for closed channels).
