@@ -113,6 +113,14 @@ void expect_same_state(Solver& a, Solver& b, const char* what) {
   EXPECT_GT(a.diagnostics().max_speed_solid, 1e-3) << what;
 }
 
+/// Two states, each in id order (by_id), the same to the bit in what a step moves: positions, both velocities, Phi.
+void expect_same_particles(const HostParticles<2>& x, const HostParticles<2>& y, const std::string& what) {
+  EXPECT_TRUE(same_bits(x.pos, y.pos)) << what;
+  EXPECT_TRUE(same_bits(x.vel, y.vel)) << what;
+  EXPECT_TRUE(same_bits(x.vel_s, y.vel_s)) << what;
+  EXPECT_TRUE(same_bits(x.solid_volume, y.solid_volume)) << what;
+}
+
 /// The loose column at 6 mm stepped 300 times with `with` and with `without`, side by side: the same dt, adaptive
 /// limit and active limit at every step, the same rebuilds, and the same state to the bit at the end.
 void expect_same_steps(const Numerics& with, const Numerics& without, const char* what) {
@@ -579,10 +587,7 @@ TEST(ColumnCollapse, DtOnDeviceGivesTheSameState) {
     EXPECT_EQ(t.steps(), 0u);
     const auto after = by_id(t.snapshot());  // re-sorted by the step's neighbour build: compare in id order
     const auto start = by_id(before);
-    EXPECT_TRUE(same_bits(after.pos, start.pos));
-    EXPECT_TRUE(same_bits(after.vel, start.vel));
-    EXPECT_TRUE(same_bits(after.vel_s, start.vel_s));
-    EXPECT_TRUE(same_bits(after.solid_volume, start.solid_volume));
+    expect_same_particles(after, start, on_device ? "dt on the device" : "dt on the host");
   }
   EXPECT_EQ(messages[0], messages[1]);
 }
@@ -751,10 +756,7 @@ TEST(ColumnCollapse, EndCheckInDtReportsAFailureAtTheStepThatMadeIt) {
   }
   for (int k : {1, 2}) {
     EXPECT_EQ(messages[0], messages[k]) << k;
-    EXPECT_TRUE(same_bits(states[0].pos, states[k].pos)) << k;
-    EXPECT_TRUE(same_bits(states[0].vel, states[k].vel)) << k;
-    EXPECT_TRUE(same_bits(states[0].vel_s, states[k].vel_s)) << k;
-    EXPECT_TRUE(same_bits(states[0].solid_volume, states[k].solid_volume)) << k;
+    expect_same_particles(states[0], states[k], std::to_string(k));
   }
 }
 
@@ -898,10 +900,7 @@ TEST(ColumnCollapse, LaunchAheadReportsADtCollapseAsStepDoes) {
   }
   EXPECT_NE(messages[0].find("time step collapsed"), std::string::npos) << messages[0];
   EXPECT_EQ(messages[0], messages[1]);
-  EXPECT_TRUE(same_bits(states[0].pos, states[1].pos));
-  EXPECT_TRUE(same_bits(states[0].vel, states[1].vel));
-  EXPECT_TRUE(same_bits(states[0].vel_s, states[1].vel_s));
-  EXPECT_TRUE(same_bits(states[0].solid_volume, states[1].solid_volume));
+  expect_same_particles(states[0], states[1], "advance() against step()");
 }
 
 // The problem's own measurements (collapse.h5 at its sampling grid, the profiles at measure.profile_times) need not
